@@ -1,0 +1,32 @@
+//! Fossen's 6-DOF marine-craft model for a light inspection ROV: the
+//! MSS-named building blocks, the assembled vehicle model, the first-order
+//! thruster model and the pilot control law.
+//!
+//! Pure maths on nalgebra (`Matrix3/Matrix6/Vector3/Vector6<f64>`), in
+//! Fossen's frames: NED earth-fixed, body x forward, y starboard, z down.
+//! This crate may depend on nalgebra and serde only: no rapier, no
+//! rendering, no clock. The world (y-up) frame is the sim crate's concern.
+//!
+//! ```
+//! use nalgebra::Vector6;
+//! use roview_marine::{ModelInput, VehicleModel, VehicleParameters};
+//!
+//! let model = VehicleModel::new(VehicleParameters::roview());
+//! // Unpowered and at rest, the 2%-heavy vehicle accelerates downwards (+w).
+//! let a = model.acceleration(&ModelInput::submerged(Vector6::zeros(), Vector6::zeros()));
+//! assert!(a[2] > 0.0);
+//! ```
+
+pub mod actuator;
+pub mod mss;
+pub mod pilot_law;
+pub mod vehicle_model;
+pub mod vehicle_parameters;
+
+pub use actuator::Actuator;
+pub use mss::{gvect, hmtrx, m2c, rigid_body_mass_matrix, rzyx, smtrx, tzyx};
+pub use pilot_law::{PilotLaw, PilotObservation, PilotParameters, Sticks, surface_fade};
+pub use vehicle_model::{FLAT_DOFS, ModelInput, VehicleModel};
+pub use vehicle_parameters::{
+    AIR_DENSITY_KGPM3, GRAVITY_MPS2, SEAWATER_DENSITY_KGPM3, VehicleParameters,
+};
