@@ -83,10 +83,14 @@ pub struct PilotObservation {
     pub nu_r: Vector6<f64>,
     /// Depth of the vehicle's top below the local (wave) surface, m.
     pub top_depth_m: f64,
+    /// The model's Coriolis–centripetal force `C(ν)ν` at this state
+    /// ([`VehicleModel::coriolis_force`](crate::VehicleModel::coriolis_force)).
+    pub coriolis_n: Vector6<f64>,
 }
 
 /// The stateful control law: stick filter plus velocity tracking with drag
-/// feed-forward, e.g. for surge `τ_u = k(|s|) (u_c − u) + d(u_c) u_c`.
+/// and Coriolis feed-forward, e.g. for surge
+/// `τ_u = k(|s|) (u_c − u) + d(u_c) u_c + [C(ν)ν]_u`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PilotLaw {
     parameters: PilotParameters,
@@ -150,7 +154,12 @@ impl PilotLaw {
             let blend = raw[k].abs();
             let gain =
                 p.tracking_gain_coast[k] + (p.tracking_gain_full[k] - p.tracking_gain_coast[k]) * blend;
-            let feed_forward = vehicle.drag(axis, command[k]);
+            // Drag feed-forward makes steady tracking exact (paper 2.3);
+            // Coriolis feed-forward cancels the Munk moment (Y_v̇ − X_u̇) u v
+            // that otherwise turns a surging open frame broadside within a
+            // fraction of a second (e-folding 0.2 s at 1.5 m/s for the
+            // Wu 2018 figures). It does no work, so it never brakes.
+            let feed_forward = vehicle.drag(axis, command[k]) + observation.coriolis_n[axis];
             tau_c[axis] = gain * (command[k] - observation.nu_r[axis]) + feed_forward;
         }
         // Upward heave (negative Z) fades as the top nears the surface.

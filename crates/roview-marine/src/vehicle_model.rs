@@ -129,6 +129,14 @@ impl VehicleModel {
         )
     }
 
+    /// The Coriolis–centripetal force `C_RB(ν)ν + C_A(ν_r)ν_r` (added-mass
+    /// part scaled by the submerged fraction). It does no work (`νᵀCν = 0`).
+    pub fn coriolis_force(&self, input: &ModelInput) -> Vector6<f64> {
+        let f = input.submerged_fraction.clamp(0.0, 1.0);
+        let nu_r = input.relative_velocity();
+        m2c(&self.m_rb, &input.nu) * input.nu + m2c(&(self.m_a * f), &nu_r) * nu_r
+    }
+
     /// The generalised force on the right-hand side,
     /// `τ − C_RB(ν)ν − C_A(ν_r)ν_r − D(ν_r)ν_r − g(η) − τ_air`.
     ///

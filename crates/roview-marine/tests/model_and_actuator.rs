@@ -128,6 +128,7 @@ fn observation(nu_r: Vector6<f64>) -> PilotObservation {
     PilotObservation {
         nu_r,
         top_depth_m: 5.0,
+        coriolis_n: Vector6::zeros(),
     }
 }
 
@@ -224,7 +225,7 @@ fn upward_heave_fades_near_the_surface() {
         let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
         let mut tau = Vector6::zeros();
         for _ in 0..480 {
-            tau = law.step(&up, &PilotObservation { nu_r: Vector6::zeros(), top_depth_m: depth }, &p, 1.0 / 240.0);
+            tau = law.step(&up, &PilotObservation { nu_r: Vector6::zeros(), top_depth_m: depth, coriolis_n: Vector6::zeros() }, &p, 1.0 / 240.0);
         }
         tau[2]
     };

@@ -1,1 +1,22 @@
+//! The sea around the vehicle: sea level (world y = 0), the analytic
+//! Gerstner swell that is the physics height field, sea-state presets, the
+//! current with its depth falloff, and the frame conventions of the world.
+//!
+//! Depends on glam and serde only. The renderer draws the same
+//! [`GerstnerSwell`] the physics samples, so what the pilot sees is what
+//! buoys the vehicle.
+//!
+//! ```
+//! use roview_ocean::{Ocean, SeaPreset};
+//!
+//! let ocean = Ocean::new(SeaPreset::Inspection);
+//! let h = ocean.surface_height_m(10.0, -3.0, 2.5);
+//! assert!(h.abs() <= ocean.swell.max_height_m());
+//! ```
 
+pub mod frames;
+pub mod gerstner;
+pub mod ocean;
+
+pub use gerstner::{GerstnerSwell, GerstnerWave};
+pub use ocean::{Current, Ocean, SeaPreset};

@@ -1,1 +1,39 @@
+//! The ROView world: the Fossen vehicle hosted on a rapier3d rigid body in
+//! the ocean, advanced in fixed steps by commands, with telemetry, scenario
+//! files and a command log that replays bit for bit.
+//!
+//! May depend on roview-marine, roview-ocean, rapier3d, glam and nalgebra
+//! (plus serde/toml/csv for its files). Never on rendering, windowing or
+//! the clock: the step knows only `dt` and a counter.
+//!
+//! ```
+//! use roview_marine::{Sticks, VehicleParameters};
+//! use roview_sim::{Command, Sim, SimConfig};
+//!
+//! let mut sim = Sim::new(SimConfig::open_water(VehicleParameters::roview())).unwrap();
+//! let full_ahead = Command { sticks: Sticks { surge: 1.0, ..Default::default() }, thrust_n: None };
+//! for _ in 0..240 {
+//!     sim.step(&full_ahead).unwrap();
+//! }
+//! assert!(sim.vehicle_state().nu[0] > 0.5);
+//! ```
 
+pub mod command;
+pub mod input_log;
+pub mod run;
+pub mod scenario;
+pub mod sim;
+pub mod sim_config;
+pub mod sim_error;
+pub mod telemetry;
+
+pub use command::Command;
+pub use input_log::{InputLog, InputLogError};
+pub use run::{RunSummary, run};
+pub use scenario::{Scenario, ScenarioError};
+pub use sim::{Sim, VehicleState};
+pub use sim_config::{DEFAULT_STEP_HZ, SimConfig};
+pub use sim_error::SimError;
+pub use telemetry::Telemetry;
+/// The frame conventions, re-exported from the ocean crate where they live.
+pub use roview_ocean::frames;

@@ -1,0 +1,18 @@
+//! What the pilot (or a scenario, or a replay) asks of the simulation at a
+//! step boundary.
+
+use roview_marine::Sticks;
+use serde::{Deserialize, Serialize};
+
+/// One step's inputs. The simulation reads nothing else from outside: no
+/// clock, no device, no randomness, so a log of commands replays exactly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    /// Stick deflections, −1..1, through the pilot law.
+    pub sticks: Sticks,
+    /// Open-loop thrust `[X, Y, Z, K, M, N]` (N, N·m) that bypasses the
+    /// pilot law, for research runs and model validation; still saturated
+    /// and lagged by the thruster model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_n: Option<[f64; 6]>,
+}

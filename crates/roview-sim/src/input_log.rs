@@ -1,0 +1,153 @@
+//! The command log: the fully resolved world plus every command change at
+//! its step. A run is a pure function of its log, so `roview replay`
+//! reproduces the telemetry bit for bit.
+//!
+//! Format: JSON lines. Line 1 is the header
+//! `{"format":"roview-input-log","version":1,"steps":N,"config":{…}}`,
+//! each further line `{"step":K,"command":{…}}`, in increasing step order.
+//! Floats round-trip exactly (serde_json's `float_roundtrip`).
+
+use std::io::{BufRead, Write};
+
+use serde::{Deserialize, Serialize};
+
+use crate::command::Command;
+use crate::scenario::Scenario;
+use crate::sim_config::SimConfig;
+
+const FORMAT: &str = "roview-input-log";
+const VERSION: u32 = 1;
+
+/// A log that cannot be replayed, located by line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}: {message}")]
+pub struct InputLogError {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line (0 for a read failure).
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Header {
+    format: String,
+    version: u32,
+    steps: u64,
+    config: SimConfig,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entry {
+    step: u64,
+    command: Command,
+}
+
+/// A world and the commands that drive it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputLog {
+    /// The world.
+    pub config: SimConfig,
+    /// Steps in the run.
+    pub steps: u64,
+    /// Command changes `(step, command)`, strictly increasing steps; the
+    /// command before the first entry is neutral.
+    pub commands: Vec<(u64, Command)>,
+}
+
+impl InputLog {
+    /// An empty log of a world: neutral commands for `steps` steps.
+    pub fn new(config: SimConfig, steps: u64) -> Self {
+        Self {
+            config,
+            steps,
+            commands: Vec::new(),
+        }
+    }
+
+    /// The log a scenario's input schedule makes.
+    pub fn from_scenario(scenario: &Scenario) -> Self {
+        let mut log = Self::new(scenario.sim_config(), scenario.step_count());
+        for (step, command) in scenario.command_schedule() {
+            log.record(step, command);
+        }
+        log
+    }
+
+    /// Appends a command at a step if it differs from the one in force
+    /// (the live game records through this as it samples its devices).
+    pub fn record(&mut self, step: u64, command: Command) {
+        let current = self.commands.last().map(|c| c.1).unwrap_or_default();
+        match self.commands.last_mut() {
+            Some(last) if last.0 == step => last.1 = command,
+            _ if current == command => {}
+            _ => self.commands.push((step, command)),
+        }
+    }
+
+    /// Writes the log.
+    pub fn write(&self, mut out: impl Write) -> std::io::Result<()> {
+        let header = Header {
+            format: FORMAT.into(),
+            version: VERSION,
+            steps: self.steps,
+            config: self.config.clone(),
+        };
+        serde_json::to_writer(&mut out, &header)?;
+        out.write_all(b"\n")?;
+        for (step, command) in &self.commands {
+            serde_json::to_writer(&mut out, &Entry { step: *step, command: *command })?;
+            out.write_all(b"\n")?;
+        }
+        out.flush()
+    }
+
+    /// Reads a log; `file` names it in errors.
+    pub fn read(input: impl BufRead, file: &str) -> Result<Self, InputLogError> {
+        let err = |line: usize, message: String| InputLogError {
+            file: file.to_string(),
+            line,
+            message,
+        };
+        let mut lines = input.lines().enumerate();
+        let header_line = match lines.next() {
+            None => return Err(err(1, "empty file, expected the header line".into())),
+            Some((_, l)) => l.map_err(|e| err(1, format!("cannot read: {e}")))?,
+        };
+        let header: Header =
+            serde_json::from_str(&header_line).map_err(|e| err(1, format!("bad header: {e}")))?;
+        if header.format != FORMAT || header.version != VERSION {
+            return Err(err(
+                1,
+                format!("not a {FORMAT} v{VERSION} (found {} v{})", header.format, header.version),
+            ));
+        }
+        header
+            .config
+            .vehicle
+            .validate()
+            .map_err(|e| err(1, format!("bad vehicle in header: {e}")))?;
+        let mut log = Self::new(header.config, header.steps);
+        for (i, line) in lines {
+            let line = line.map_err(|e| err(i + 1, format!("cannot read: {e}")))?;
+            if line.trim().is_empty() {
+                continue;
+            }
+            let entry: Entry = serde_json::from_str(&line).map_err(|e| err(i + 1, format!("bad entry: {e}")))?;
+            if log.commands.last().is_some_and(|l| l.0 >= entry.step) {
+                return Err(err(i + 1, format!("step {} is not after the previous entry", entry.step)));
+            }
+            let s = entry.command.sticks.to_array();
+            if s.iter().any(|v| !(v.is_finite() && v.abs() <= 1.0))
+                || entry.command.thrust_n.is_some_and(|t| t.iter().any(|v| !v.is_finite()))
+            {
+                return Err(err(i + 1, "sticks must be finite in -1..1 and thrust finite".into()));
+            }
+            log.commands.push((entry.step, entry.command));
+        }
+        Ok(log)
+    }
+}

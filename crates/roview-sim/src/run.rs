@@ -1,0 +1,95 @@
+//! Running a log to its end, as fast as the machine allows.
+
+use serde::Serialize;
+
+use crate::command::Command;
+use crate::input_log::InputLog;
+use crate::sim::Sim;
+use crate::sim_error::SimError;
+use crate::telemetry::Telemetry;
+
+/// The summary `results.json` holds (later issues add to it).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Steps completed.
+    pub steps: u64,
+    /// Steps the log asked for.
+    pub steps_planned: u64,
+    /// Fixed step, s.
+    pub dt_s: f64,
+    /// Simulated time completed, s.
+    pub sim_time_s: f64,
+    /// Vehicle origin at the end, world frame, m.
+    pub final_position_m: [f64; 3],
+    /// Heading at the end, degrees.
+    pub final_heading_deg: f64,
+    /// Deepest depth reached, m.
+    pub max_depth_m: f64,
+    /// Lowest altitude above the seabed, m (absent if never measured).
+    pub min_altitude_m: Option<f64>,
+    /// Path length travelled, m.
+    pub distance_m: f64,
+    /// Highest speed through the world, m/s.
+    pub max_speed_mps: f64,
+    /// Why the run stopped early, if it did.
+    pub error: Option<String>,
+}
+
+/// Runs `log` to its end, handing each step's telemetry to `on_step`.
+///
+/// Returns the summary and, if the state went non-finite, the error (the
+/// summary then covers the steps before it). A sink error stops the run.
+pub fn run<E>(
+    log: &InputLog,
+    mut on_step: impl FnMut(&Telemetry) -> Result<(), E>,
+) -> Result<(RunSummary, Option<SimError>), E> {
+    let mut summary = RunSummary {
+        steps_planned: log.steps,
+        dt_s: log.config.dt_s(),
+        max_depth_m: f64::NEG_INFINITY,
+        ..RunSummary::default()
+    };
+    let mut sim = match Sim::new(log.config.clone()) {
+        Ok(sim) => sim,
+        Err(e) => {
+            summary.error = Some(e.to_string());
+            return Ok((summary, Some(e)));
+        }
+    };
+    let start = sim.vehicle_state().position_m;
+    let mut last = [start.x, start.y, start.z];
+    summary.final_position_m = last;
+    let mut next = 0;
+    let mut command = Command::default();
+    for step in 0..log.steps {
+        while next < log.commands.len() && log.commands[next].0 <= step {
+            command = log.commands[next].1;
+            next += 1;
+        }
+        let row = match sim.step(&command) {
+            Ok(row) => row,
+            Err(e) => {
+                summary.error = Some(e.to_string());
+                return Ok((summary, Some(e)));
+            }
+        };
+        on_step(&row)?;
+        let p = [row.x_m, row.y_m, row.z_m];
+        let d: f64 = p.iter().zip(&last).map(|(a, b)| (a - b) * (a - b)).sum();
+        summary.distance_m += d.sqrt();
+        summary.max_speed_mps = summary.max_speed_mps.max(d.sqrt() / summary.dt_s);
+        summary.max_depth_m = summary.max_depth_m.max(row.depth_m);
+        if let Some(a) = row.altitude_m {
+            summary.min_altitude_m = Some(summary.min_altitude_m.map_or(a, |m: f64| m.min(a)));
+        }
+        summary.steps = step + 1;
+        summary.sim_time_s = row.t_s;
+        summary.final_position_m = p;
+        summary.final_heading_deg = row.heading_deg;
+        last = p;
+    }
+    if !summary.max_depth_m.is_finite() {
+        summary.max_depth_m = 0.0;
+    }
+    Ok((summary, None))
+}

@@ -1,0 +1,431 @@
+//! Scenario files (TOML): one schema, validated in one place, with errors
+//! that name the file, line and field.
+//!
+//! ```toml
+//! duration_s = 20.0
+//! seed = 1
+//! [start]
+//! position_m = [0.0, -5.0, 0.0]
+//! heading_deg = 0.0
+//! [ocean]
+//! preset = "inspection"
+//! current_kn = 0.0
+//! current_toward_deg = 0.0
+//! [vehicle]
+//! profile = "roview"
+//! [scene]
+//! seabed_depth_m = 20.0
+//! [[input]]
+//! t_s = 0.0
+//! surge = 1.0
+//! ```
+
+use std::path::Path;
+
+use glam::DVec3;
+use roview_marine::{PilotParameters, Sticks, VehicleParameters};
+use roview_ocean::{Current, Ocean, SeaPreset};
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+use crate::command::Command;
+use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig};
+
+/// A scenario file that cannot be used, located in its source.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: field `{field}`: {message}")]
+pub struct ScenarioError {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line (0 when the file could not be read).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// Dotted path of the field, e.g. `input[2].surge`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Where the vehicle starts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StartPose {
+    /// Vehicle origin, world frame (x east, y up, z south), m.
+    pub position_m: [f64; 3],
+    /// Compass heading, degrees (0 north = world −z, 90 east = +x).
+    pub heading_deg: f64,
+}
+
+/// Sea state as the user enters it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OceanSettings {
+    /// Sea-state preset.
+    pub preset: SeaPreset,
+    /// Surface current, knots.
+    pub current_kn: f64,
+    /// Compass direction the current flows toward, degrees.
+    pub current_toward_deg: f64,
+}
+
+/// One piecewise-constant input, held until the next.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputPoint {
+    /// When it starts, s.
+    pub t_s: f64,
+    /// Stick deflections; omitted axes are 0.
+    pub sticks: Sticks,
+    /// Optional open-loop thrust that bypasses the pilot law.
+    pub thrust_n: Option<[f64; 6]>,
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Length of the run, s.
+    pub duration_s: f64,
+    /// Seed of every stochastic part (the swell's phases today).
+    pub seed: u64,
+    /// Fixed step rate, Hz.
+    pub step_hz: f64,
+    /// Start pose.
+    pub start: StartPose,
+    /// Sea state.
+    pub ocean: OceanSettings,
+    /// Vehicle profile name.
+    pub vehicle_profile: String,
+    /// Depth of the seabed, m.
+    pub seabed_depth_m: f64,
+    /// The input schedule.
+    pub inputs: Vec<InputPoint>,
+}
+
+// --- the file as written -------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    duration_s: Spanned<f64>,
+    seed: Option<Spanned<i64>>,
+    step_hz: Option<Spanned<f64>>,
+    start: Option<RawStart>,
+    ocean: Option<RawOcean>,
+    vehicle: Option<RawVehicle>,
+    scene: Option<RawScene>,
+    #[serde(default)]
+    input: Vec<RawInput>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStart {
+    position_m: Option<Spanned<[f64; 3]>>,
+    heading_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOcean {
+    preset: Option<Spanned<String>>,
+    current_kn: Option<Spanned<f64>>,
+    current_toward_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVehicle {
+    profile: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    seabed_depth_m: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInput {
+    t_s: Spanned<f64>,
+    surge: Option<Spanned<f64>>,
+    sway: Option<Spanned<f64>>,
+    heave: Option<Spanned<f64>>,
+    yaw: Option<Spanned<f64>>,
+    thrust_n: Option<Spanned<[f64; 6]>>,
+}
+
+/// Locates byte offsets of a source in lines, columns and field paths.
+struct Source<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn error_at(&self, offset: usize, field: Option<&str>, message: impl Into<String>) -> ScenarioError {
+        let offset = offset.min(self.text.len());
+        let before = &self.text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        ScenarioError {
+            file: self.file.to_string(),
+            line,
+            column,
+            field: field.map_or_else(|| self.field_path_at(offset), str::to_string),
+            message: message.into(),
+        }
+    }
+
+    fn error<T>(&self, value: &Spanned<T>, message: impl Into<String>) -> ScenarioError {
+        self.error_at(value.span().start, None, message)
+    }
+
+    /// The dotted path of the key on the line holding `offset`, inside the
+    /// table header above it (`input[1].surge`, `ocean.preset`).
+    fn field_path_at(&self, offset: usize) -> String {
+        let mut table = String::new();
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        let mut line_start = 0;
+        let mut key = String::new();
+        for line in self.text.split_inclusive('\n') {
+            let trimmed = line.trim();
+            if let Some(name) = trimmed.strip_prefix("[[").and_then(|s| s.split("]]").next()) {
+                let name = name.trim().to_string();
+                let n = match counts.iter_mut().find(|(k, _)| *k == name) {
+                    Some((_, n)) => {
+                        *n += 1;
+                        *n - 1
+                    }
+                    None => {
+                        counts.push((name.clone(), 1));
+                        0
+                    }
+                };
+                table = format!("{name}[{n}]");
+                key.clear();
+            } else if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.split(']').next()) {
+                table = name.trim().to_string();
+                key.clear();
+            } else if let Some((k, _)) = trimmed.split_once('=') {
+                key = k.trim().trim_matches('"').to_string();
+            }
+            let line_end = line_start + line.len();
+            if offset < line_end {
+                break;
+            }
+            line_start = line_end;
+        }
+        match (table.is_empty(), key.is_empty()) {
+            (true, _) => key,
+            (false, true) => table,
+            (false, false) => format!("{table}.{key}"),
+        }
+    }
+}
+
+fn finite_in(
+    src: &Source,
+    value: &Spanned<f64>,
+    lo: f64,
+    hi: f64,
+    what: &str,
+) -> Result<f64, ScenarioError> {
+    let v = *value.get_ref();
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(src.error(value, format!("{what} must be in {lo}..={hi}, got {v}")))
+    }
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: name.clone(),
+            line: 0,
+            column: 0,
+            field: String::new(),
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Self::parse(&text, &name)
+    }
+
+    /// Parses and validates scenario text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        let src = Source { file, text };
+        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            let message = e.message().trim().to_string();
+            let field = ["unknown field `", "missing field `", "duplicate key `"]
+                .iter()
+                .find_map(|p| message.split(p).nth(1))
+                .and_then(|rest| rest.split('`').next())
+                .map(|name| {
+                    let path = src.field_path_at(offset);
+                    match path.rsplit_once('.') {
+                        _ if path.is_empty() || path == name => name.to_string(),
+                        Some((table, _)) => format!("{table}.{name}"),
+                        None if message.starts_with("missing") => name.to_string(),
+                        None => format!("{path}.{name}"),
+                    }
+                });
+            src.error_at(offset, field.as_deref(), message)
+        })?;
+
+        let duration_s = finite_in(&src, &raw.duration_s, f64::MIN_POSITIVE, 86_400.0, "duration_s")?;
+        let seed = match &raw.seed {
+            None => 0,
+            Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
+            Some(s) => return Err(src.error(s, "seed must be a non-negative integer")),
+        };
+        let step_hz = match &raw.step_hz {
+            None => DEFAULT_STEP_HZ,
+            Some(v) => finite_in(&src, v, 30.0, 2000.0, "step_hz")?,
+        };
+
+        let seabed_depth_m = match raw.scene.as_ref().and_then(|s| s.seabed_depth_m.as_ref()) {
+            None => 20.0,
+            Some(v) => finite_in(&src, v, 1.0, 1000.0, "seabed_depth_m")?,
+        };
+
+        let mut start = StartPose {
+            position_m: [0.0, -5.0, 0.0],
+            heading_deg: 0.0,
+        };
+        if let Some(s) = &raw.start {
+            if let Some(p) = &s.position_m {
+                let v = *p.get_ref();
+                if v.iter().any(|x| !x.is_finite()) {
+                    return Err(src.error(p, "position_m must be finite"));
+                }
+                if v[1] <= -seabed_depth_m {
+                    return Err(src.error(
+                        p,
+                        format!("start y = {} m is below the seabed at -{seabed_depth_m} m", v[1]),
+                    ));
+                }
+                if v[0].abs() > 500.0 || v[2].abs() > 500.0 || v[1] > 50.0 {
+                    return Err(src.error(p, "start must lie within 500 m of the origin and below 50 m"));
+                }
+                start.position_m = v;
+            }
+            if let Some(h) = &s.heading_deg {
+                start.heading_deg = finite_in(&src, h, -360.0, 360.0, "heading_deg")?;
+            }
+        }
+
+        let mut ocean = OceanSettings {
+            preset: SeaPreset::Inspection,
+            current_kn: 0.0,
+            current_toward_deg: 0.0,
+        };
+        if let Some(o) = &raw.ocean {
+            if let Some(p) = &o.preset {
+                ocean.preset = SeaPreset::from_name(p.get_ref()).ok_or_else(|| {
+                    let names: Vec<_> = SeaPreset::ALL.iter().map(|p| p.name()).collect();
+                    src.error(p, format!("unknown preset {:?}, expected one of {}", p.get_ref(), names.join(", ")))
+                })?;
+            }
+            if let Some(c) = &o.current_kn {
+                ocean.current_kn = finite_in(&src, c, 0.0, 5.0, "current_kn")?;
+            }
+            if let Some(d) = &o.current_toward_deg {
+                ocean.current_toward_deg = finite_in(&src, d, -360.0, 360.0, "current_toward_deg")?;
+            }
+        }
+
+        let mut vehicle_profile = "roview".to_string();
+        if let Some(p) = raw.vehicle.as_ref().and_then(|v| v.profile.as_ref()) {
+            if VehicleParameters::by_name(p.get_ref()).is_none() {
+                return Err(src.error(
+                    p,
+                    format!(
+                        "unknown profile {:?}, expected one of {}",
+                        p.get_ref(),
+                        VehicleParameters::PROFILE_NAMES.join(", ")
+                    ),
+                ));
+            }
+            vehicle_profile = p.get_ref().clone();
+        }
+
+        let mut inputs = Vec::with_capacity(raw.input.len());
+        let mut last_t = 0.0;
+        for entry in &raw.input {
+            let t_s = finite_in(&src, &entry.t_s, 0.0, 86_400.0, "t_s")?;
+            if t_s < last_t {
+                return Err(src.error(&entry.t_s, format!("t_s {t_s} is before the previous input at {last_t}")));
+            }
+            last_t = t_s;
+            let stick = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, ScenarioError> {
+                match v {
+                    None => Ok(0.0),
+                    Some(s) => finite_in(&src, s, -1.0, 1.0, &format!("stick {name}")),
+                }
+            };
+            let sticks = Sticks {
+                surge: stick(&entry.surge, "surge")?,
+                sway: stick(&entry.sway, "sway")?,
+                heave: stick(&entry.heave, "heave")?,
+                yaw: stick(&entry.yaw, "yaw")?,
+            };
+            let thrust_n = match &entry.thrust_n {
+                None => None,
+                Some(t) if t.get_ref().iter().all(|x| x.is_finite() && x.abs() < 1e4) => Some(*t.get_ref()),
+                Some(t) => return Err(src.error(t, "thrust_n must be six finite values under 10 kN")),
+            };
+            inputs.push(InputPoint { t_s, sticks, thrust_n });
+        }
+
+        Ok(Self {
+            duration_s,
+            seed,
+            step_hz,
+            start,
+            ocean,
+            vehicle_profile,
+            seabed_depth_m,
+            inputs,
+        })
+    }
+
+    /// Number of fixed steps in the run.
+    pub fn step_count(&self) -> u64 {
+        (self.duration_s * self.step_hz).round() as u64
+    }
+
+    /// The inputs as commands at step indices: an input at `t_s` applies
+    /// from the first step that starts at or after it.
+    pub fn command_schedule(&self) -> Vec<(u64, Command)> {
+        let mut schedule: Vec<(u64, Command)> = Vec::new();
+        for input in &self.inputs {
+            let step = (input.t_s * self.step_hz - 1e-9).ceil().max(0.0) as u64;
+            let command = Command {
+                sticks: input.sticks,
+                thrust_n: input.thrust_n,
+            };
+            match schedule.last_mut() {
+                Some(last) if last.0 == step => last.1 = command,
+                _ => schedule.push((step, command)),
+            }
+        }
+        schedule
+    }
+
+    /// The world this scenario describes.
+    pub fn sim_config(&self) -> SimConfig {
+        let vehicle = VehicleParameters::by_name(&self.vehicle_profile).unwrap_or_default();
+        let mut ocean = Ocean::new(self.ocean.preset);
+        ocean.swell = ocean.swell.with_seeded_phases(self.seed);
+        ocean.current = Current::from_knots(self.ocean.current_kn, self.ocean.current_toward_deg);
+        SimConfig {
+            pilot: PilotParameters::for_vehicle(&vehicle),
+            vehicle,
+            ocean,
+            seabed_depth_m: self.seabed_depth_m,
+            start_position_m: DVec3::from_array(self.start.position_m),
+            start_heading_rad: self.start.heading_deg.to_radians(),
+            step_hz: self.step_hz,
+        }
+    }
+}

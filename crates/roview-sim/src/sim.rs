@@ -1,0 +1,314 @@
+//! The fixed-step world: the Fossen vehicle hosted on a rapier rigid body.
+
+use glam::{DQuat, DVec3, Vec3};
+use nalgebra::{Vector3, Vector6};
+use rapier3d::prelude::*;
+use roview_marine::{Actuator, ModelInput, PilotLaw, PilotObservation, VehicleModel};
+use roview_ocean::frames::{euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation};
+
+use crate::command::Command;
+use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
+use crate::sim_error::SimError;
+use crate::telemetry::Telemetry;
+
+/// Longest downward ray for the altimeter, m.
+const ALTIMETER_RANGE_M: f64 = 200.0;
+
+/// The vehicle's kinematic state in both frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VehicleState {
+    /// Vehicle origin, world frame, m.
+    pub position_m: DVec3,
+    /// `world_from_body` rotation.
+    pub world_from_body: DQuat,
+    /// Body velocity ν = [u, v, w, p, q, r], Fossen body frame.
+    pub nu: Vector6<f64>,
+}
+
+impl VehicleState {
+    /// Roll, pitch and yaw (φ, θ, ψ), rad.
+    pub fn euler_rad(&self) -> (f64, f64, f64) {
+        euler_from_world_rotation(self.world_from_body)
+    }
+}
+
+/// The simulation. Advance it with [`Sim::step`]; it knows only its fixed
+/// `dt` and a step counter.
+///
+/// Each step: the pilot law turns the command into a thruster demand; the
+/// actuator lags and saturates it; the Fossen model gives ν̇ with the full
+/// mass matrix (added mass included) and roll and pitch held flat; the
+/// velocity is advanced, clamped to the safety envelope and kept below the
+/// surface; rapier then integrates the pose and resolves contacts.
+pub struct Sim {
+    config: SimConfig,
+    world: PhysicsWorld,
+    vehicle: RigidBodyHandle,
+    model: VehicleModel,
+    actuator: Actuator,
+    pilot: PilotLaw,
+    step_index: u64,
+    dt_s: f64,
+    last_submerged_fraction: f64,
+}
+
+impl Sim {
+    /// Builds the world: the vehicle at its start pose and the flat seabed.
+    pub fn new(config: SimConfig) -> Result<Self, SimError> {
+        if !(config.step_hz.is_finite() && config.step_hz > 0.0) {
+            return Err(SimError::InvalidConfig(format!("step_hz {} must be positive", config.step_hz)));
+        }
+        let p = &config.vehicle;
+        let mut world = PhysicsWorld::new();
+        // Weight and buoyancy are in the Fossen model's g(η); rapier only
+        // integrates the pose and resolves contacts.
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = (1.0 / config.step_hz) as Real;
+
+        let q = world_from_body_rotation(0.0, 0.0, config.start_heading_rad);
+        let body = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(config.start_position_m.as_vec3(), q.as_quat()))
+            // Roll and pitch held flat at the rigid-body level (paper 2.1).
+            .locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Z)
+            .gravity_scale(0.0)
+            .linear_damping(0.0)
+            .angular_damping(0.0)
+            .gyroscopic_forces_enabled(false)
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                p.r_bg_m.map(|x| x as f32).into(),
+                p.mass_kg as Real,
+                p.inertia_kgm2.map(|x| x as f32).into(),
+            ));
+        let half = p.size_m * 0.5;
+        let collider = ColliderBuilder::cuboid(half.x as Real, half.y as Real, half.z as Real)
+            .density(0.0)
+            .friction(0.3);
+        let (vehicle, _) = world.insert(body, collider);
+
+        let seabed_half_thickness = 1.0;
+        world.insert(
+            RigidBodyBuilder::fixed().translation(Vec3::new(
+                0.0,
+                (-config.seabed_depth_m - seabed_half_thickness) as f32,
+                0.0,
+            )),
+            ColliderBuilder::cuboid(
+                SEABED_HALF_EXTENT_M as Real,
+                seabed_half_thickness as Real,
+                SEABED_HALF_EXTENT_M as Real,
+            )
+            .friction(0.6),
+        );
+
+        let model = VehicleModel::new(config.vehicle.clone());
+        let actuator = Actuator::new(&config.vehicle);
+        let pilot = PilotLaw::new(config.pilot.clone());
+        let dt_s = config.dt_s();
+        let mut sim = Self {
+            config,
+            world,
+            vehicle,
+            model,
+            actuator,
+            pilot,
+            step_index: 0,
+            dt_s,
+            last_submerged_fraction: 0.0,
+        };
+        sim.last_submerged_fraction = sim.submerged_fraction(&sim.vehicle_state());
+        Ok(sim)
+    }
+
+    /// The configuration the world was built from.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The fixed step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Steps taken so far.
+    pub fn step_index(&self) -> u64 {
+        self.step_index
+    }
+
+    /// Simulation time, s (steps × dt: no clock).
+    pub fn time_s(&self) -> f64 {
+        self.step_index as f64 * self.dt_s
+    }
+
+    /// The applied thruster wrench τ.
+    pub fn applied_thrust(&self) -> Vector6<f64> {
+        self.actuator.applied()
+    }
+
+    /// The vehicle's current state.
+    pub fn vehicle_state(&self) -> VehicleState {
+        let body = &self.world.bodies[self.vehicle];
+        let q = body.rotation().as_dquat();
+        let inv = q.conjugate();
+        let v = inv * body.linvel().as_dvec3();
+        let w = inv * body.angvel().as_dvec3();
+        VehicleState {
+            position_m: body.translation().as_dvec3(),
+            world_from_body: q,
+            nu: Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z),
+        }
+    }
+
+    /// Smoothed submerged fraction of the frame: a smoothstep over its
+    /// height around the local wave surface, so buoyancy and drag change
+    /// continuously through the surface.
+    fn submerged_fraction(&self, state: &VehicleState) -> f64 {
+        let half_h = self.config.vehicle.size_m.z * 0.5;
+        let depth = self.config.ocean.depth_below_surface_m(state.position_m, self.time_s());
+        let x = ((depth + half_h) / (2.0 * half_h)).clamp(0.0, 1.0);
+        x * x * (3.0 - 2.0 * x)
+    }
+
+    /// Advances one fixed step with `command` held over it.
+    pub fn step(&mut self, command: &Command) -> Result<Telemetry, SimError> {
+        let t_s = self.time_s();
+        let dt = self.dt_s;
+        let state = self.vehicle_state();
+        let (phi, theta, _psi) = state.euler_rad();
+        let body_from_world = state.world_from_body.conjugate();
+        let ocean = &self.config.ocean;
+        let half_h = self.config.vehicle.size_m.z * 0.5;
+
+        let depth_m = ocean.depth_below_surface_m(state.position_m, t_s);
+        let top_depth_m = depth_m - half_h;
+        let fraction = self.submerged_fraction(&state);
+        let water_body = body_from_world * ocean.water_velocity_mps(state.position_m, t_s);
+        let water = Vector3::new(water_body.x, water_body.y, water_body.z);
+        let mut nu_r = state.nu;
+        for i in 0..3 {
+            nu_r[i] -= water[i];
+        }
+
+        let mut input = ModelInput {
+            nu: state.nu,
+            water_velocity_mps: water,
+            phi_rad: phi,
+            theta_rad: theta,
+            tau: Vector6::zeros(),
+            submerged_fraction: fraction,
+        };
+        let tau_c = match command.thrust_n {
+            Some(t) => Vector6::from_column_slice(&t),
+            None => {
+                let observation = PilotObservation {
+                    nu_r,
+                    top_depth_m,
+                    coriolis_n: self.model.coriolis_force(&input),
+                };
+                self.pilot.step(&command.sticks, &observation, &self.config.vehicle, dt)
+            }
+        };
+        input.tau = self.actuator.step(&tau_c, dt);
+        self.check_finite(input.tau.as_slice(), "thrust")?;
+        let nu_dot = self.model.acceleration_flat(&input);
+        self.check_finite(nu_dot.as_slice(), "acceleration")?;
+
+        // Semi-implicit Euler: the new velocity moves the pose this step.
+        let mut nu_new = state.nu + nu_dot * dt;
+        // Final safety clamp on the velocity through the water.
+        let mut nu_r_new = nu_new;
+        for i in 0..3 {
+            nu_r_new[i] -= water[i];
+        }
+        let clamped = self.pilot.clamp_velocity(&nu_r_new);
+        for i in 0..6 {
+            nu_new[i] += clamped[i] - nu_r_new[i];
+        }
+        nu_new[3] = 0.0;
+        nu_new[4] = 0.0;
+
+        // ν̇ is the body-frame rate, which already carries the transport
+        // term −ω × v inside C_RB. The world velocity rapier holds rotates
+        // with nothing, so it advances by R (ν̇ + ω × v) dt: converting
+        // ν_new alone would apply the frame's rotation twice.
+        let world_from_body = state.world_from_body;
+        let v_body = DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
+        let omega_body = DVec3::new(state.nu[3], state.nu[4], state.nu[5]);
+        let transport = omega_body.cross(v_body) * dt;
+        let mut v_world = world_from_body * (DVec3::new(nu_new[0], nu_new[1], nu_new[2]) + transport);
+        // Surface-breach constraint: once the frame's top reaches the
+        // surface it may not rise faster than the surface itself.
+        if top_depth_m <= 0.0 && fraction > 0.0 {
+            let p = state.position_m;
+            let surface_vy = ocean.surface_vertical_velocity_mps(p.x, p.z, t_s);
+            if v_world.y > surface_vy {
+                v_world.y = surface_vy;
+            }
+        }
+        let w_world = world_from_body * DVec3::new(0.0, 0.0, nu_new[5]);
+        self.check_finite(&[v_world.x, v_world.y, v_world.z, w_world.y], "velocity")?;
+
+        let body = &mut self.world.bodies[self.vehicle];
+        body.set_linvel(v_world.as_vec3(), true);
+        body.set_angvel(w_world.as_vec3(), true);
+        self.world.step();
+        self.step_index += 1;
+        self.last_submerged_fraction = fraction;
+
+        let after = self.vehicle_state();
+        let p = after.position_m;
+        self.check_finite(&[p.x, p.y, p.z], "pose")?;
+        Ok(self.telemetry_of(&after))
+    }
+
+    fn check_finite(&self, values: &[f64], quantity: &'static str) -> Result<(), SimError> {
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(SimError::NonFinite {
+                step: self.step_index,
+                t_s: self.time_s(),
+                quantity,
+            })
+        }
+    }
+
+    /// Height of the frame's bottom above the first collider below, m.
+    pub fn altitude_m(&self, state: &VehicleState) -> Option<f64> {
+        let half_h = self.config.vehicle.size_m.z * 0.5;
+        let ray = Ray::new(state.position_m.as_vec3(), Vec3::NEG_Y);
+        let filter = QueryFilter::default().exclude_rigid_body(self.vehicle);
+        self.world
+            .cast_ray(&ray, ALTIMETER_RANGE_M as Real, true, filter)
+            .map(|(_, toi)| toi as f64 - half_h)
+    }
+
+    fn telemetry_of(&self, state: &VehicleState) -> Telemetry {
+        let t_s = self.time_s();
+        let (phi, theta, psi) = state.euler_rad();
+        let tau = self.actuator.applied();
+        let nu = state.nu;
+        Telemetry {
+            t_s,
+            x_m: state.position_m.x,
+            y_m: state.position_m.y,
+            z_m: state.position_m.z,
+            depth_m: self.config.ocean.depth_below_surface_m(state.position_m, t_s),
+            altitude_m: self.altitude_m(state),
+            heading_deg: heading_deg_from_yaw(psi),
+            roll_deg: phi.to_degrees(),
+            pitch_deg: theta.to_degrees(),
+            u_mps: nu[0],
+            v_mps: nu[1],
+            w_mps: nu[2],
+            p_dps: nu[3].to_degrees(),
+            q_dps: nu[4].to_degrees(),
+            r_dps: nu[5].to_degrees(),
+            tau_x_n: tau[0],
+            tau_y_n: tau[1],
+            tau_z_n: tau[2],
+            tau_n_nm: tau[5],
+            submerged_fraction: self.last_submerged_fraction,
+        }
+    }
+}
