@@ -1,1 +1,77 @@
-fn main() {}
+//! `roview`: the ROView simulator binary.
+//!
+//! Today it runs headless: `roview headless` runs a scenario file to its
+//! end as fast as the machine allows and `roview replay` re-runs a command
+//! log bit for bit. The game window (a later issue) will start when no
+//! subcommand is given; until then that prints this help.
+
+mod headless;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// A pilot-training simulator for light inspection-class ROVs.
+#[derive(Parser)]
+#[command(name = "roview", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Commands>,
+}
+
+#[derive(Subcommand)]
+enum Commands {
+    /// Run a scenario file to its end without a window, as fast as the
+    /// machine allows. Writes DIR/telemetry.csv (one row per fixed step),
+    /// DIR/results.json (the summary) and DIR/inputs.log (the command log,
+    /// for `roview replay`). Exit code 2 for a bad scenario, 3 when the
+    /// physics state goes non-finite.
+    Headless {
+        /// The scenario (TOML; the README documents its sections).
+        #[arg(long, value_name = "FILE")]
+        scenario: PathBuf,
+        /// Folder for the outputs (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Re-run a command log (a run's inputs.log) and write the same outputs
+    /// again; the telemetry is identical bit for bit on the same build.
+    Replay {
+        /// The command log to replay.
+        #[arg(long, value_name = "FILE")]
+        log: PathBuf,
+        /// Folder for the outputs (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .with_target(false)
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Commands::Headless { scenario, out }) => headless::run_scenario(&scenario, &out),
+        Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
+        None => {
+            use clap::CommandFactory;
+            let _ = Cli::command().print_help();
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!("{e:#}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

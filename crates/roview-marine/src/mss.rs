@@ -23,7 +23,8 @@ pub fn smtrx(a: &Vector3<f64>) -> Matrix3<f64> {
 /// body origin to the point `r` (Fossen 2021, eq. 3.29).
 pub fn hmtrx(r: &Vector3<f64>) -> Matrix6<f64> {
     let mut h = Matrix6::identity();
-    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&smtrx(r).transpose());
+    h.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&smtrx(r).transpose());
     h
 }
 

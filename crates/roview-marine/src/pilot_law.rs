@@ -152,8 +152,8 @@ impl PilotLaw {
             // coast gain at once, so the thrusters never brake the vehicle
             // against the decaying filtered command.
             let blend = raw[k].abs();
-            let gain =
-                p.tracking_gain_coast[k] + (p.tracking_gain_full[k] - p.tracking_gain_coast[k]) * blend;
+            let gain = p.tracking_gain_coast[k]
+                + (p.tracking_gain_full[k] - p.tracking_gain_coast[k]) * blend;
             // Drag feed-forward makes steady tracking exact (paper 2.3);
             // Coriolis feed-forward cancels the Munk moment (Y_v̇ − X_u̇) u v
             // that otherwise turns a surging open frame broadside within a

@@ -76,8 +76,12 @@ impl VehicleModel {
         let m_rb = rigid_body_mass_matrix(parameters.mass_kg, &inertia, &parameters.r_bg_m);
         let m_a = Matrix6::from_diagonal(&parameters.added_mass);
         let m = m_rb + m_a;
-        let m_inv_submerged = m.try_inverse().unwrap_or_else(|| Matrix6::from_element(f64::NAN));
-        let m_flat_inv_submerged = flat_block(&m).try_inverse().unwrap_or_else(|| Matrix4::from_element(f64::NAN));
+        let m_inv_submerged = m
+            .try_inverse()
+            .unwrap_or_else(|| Matrix6::from_element(f64::NAN));
+        let m_flat_inv_submerged = flat_block(&m)
+            .try_inverse()
+            .unwrap_or_else(|| Matrix4::from_element(f64::NAN));
         Self {
             parameters,
             m_rb,
@@ -175,7 +179,9 @@ impl VehicleModel {
             self.m_inv_submerged * rhs
         } else {
             let m = self.mass_matrix(input.submerged_fraction);
-            m.lu().solve(&rhs).unwrap_or_else(|| Vector6::from_element(f64::NAN))
+            m.lu()
+                .solve(&rhs)
+                .unwrap_or_else(|| Vector6::from_element(f64::NAN))
         }
     }
 

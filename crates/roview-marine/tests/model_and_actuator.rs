@@ -105,7 +105,11 @@ fn actuator_reaches_63_percent_in_one_time_constant() {
         let t = steps as f64 * dt;
         let expected = 1.0 - (-t / p.actuator_time_constant_s).exp();
         assert!((tau[0] / 50.0 - expected).abs() < 1e-9);
-        assert!((tau[0] / 50.0 - 0.632).abs() < 0.03, "dt {dt}: {}", tau[0] / 50.0);
+        assert!(
+            (tau[0] / 50.0 - 0.632).abs() < 0.03,
+            "dt {dt}: {}",
+            tau[0] / 50.0
+        );
     }
 }
 
@@ -118,7 +122,10 @@ fn actuator_saturates_per_axis_and_is_stable_for_long_steps() {
     assert_eq!(sat[1], -80.0);
     assert_eq!(sat[2], 100.0);
     assert_eq!(sat[5], -20.0);
-    assert!((act.saturate(&Vector6::new(-500.0, 0.0, 0.0, 0.0, 0.0, 0.0))[0] + 80.0 / 1.3).abs() < 1e-12);
+    assert!(
+        (act.saturate(&Vector6::new(-500.0, 0.0, 0.0, 0.0, 0.0, 0.0))[0] + 80.0 / 1.3).abs()
+            < 1e-12
+    );
     // A step 10× the time constant lands on the target without overshoot.
     let tau = act.step(&Vector6::new(60.0, 0.0, 0.0, 0.0, 0.0, 0.0), 1.5);
     assert!(tau[0] <= 60.0 && tau[0] > 59.99);
@@ -196,17 +203,32 @@ fn released_stick_never_brakes() {
         ..Default::default()
     };
     for _ in 0..2400 {
-        law.step(&full, &observation(Vector6::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0)), &p, dt);
+        law.step(
+            &full,
+            &observation(Vector6::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0)),
+            &p,
+            dt,
+        );
     }
     // Stick released while moving at 1.5 m/s: the thrust may decay but must
     // never push against the motion.
     for i in 0..2400 {
         let u = 1.5 * (-(i as f64) * dt / 2.0).exp();
-        let tau = law.step(&Sticks::default(), &observation(Vector6::new(u, 0.0, 0.0, 0.0, 0.0, 0.0)), &p, dt);
+        let tau = law.step(
+            &Sticks::default(),
+            &observation(Vector6::new(u, 0.0, 0.0, 0.0, 0.0, 0.0)),
+            &p,
+            dt,
+        );
         assert!(tau[0] >= 0.0, "braking thrust {} at step {i}", tau[0]);
     }
     // A residual yaw rate is damped at idle.
-    let tau = law.step(&Sticks::default(), &observation(Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.2)), &p, dt);
+    let tau = law.step(
+        &Sticks::default(),
+        &observation(Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.2)),
+        &p,
+        dt,
+    );
     assert!(tau[5] < 0.0);
 }
 
@@ -225,7 +247,16 @@ fn upward_heave_fades_near_the_surface() {
         let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
         let mut tau = Vector6::zeros();
         for _ in 0..480 {
-            tau = law.step(&up, &PilotObservation { nu_r: Vector6::zeros(), top_depth_m: depth, coriolis_n: Vector6::zeros() }, &p, 1.0 / 240.0);
+            tau = law.step(
+                &up,
+                &PilotObservation {
+                    nu_r: Vector6::zeros(),
+                    top_depth_m: depth,
+                    coriolis_n: Vector6::zeros(),
+                },
+                &p,
+                1.0 / 240.0,
+            );
         }
         tau[2]
     };

@@ -75,7 +75,11 @@ fn tzyx_maps_body_rates_to_euler_rates() {
     let r0 = rzyx(phi, theta, psi);
     let r1 = rzyx(phi + h * rate.x, theta + h * rate.y, psi + h * rate.z);
     let predicted = r0 * (Matrix3::identity() + smtrx(&w) * h);
-    assert!((r1 - predicted).norm() < 1e-10, "{}", (r1 - predicted).norm());
+    assert!(
+        (r1 - predicted).norm() < 1e-10,
+        "{}",
+        (r1 - predicted).norm()
+    );
     assert!((tzyx(0.0, 0.0).unwrap() - Matrix3::identity()).norm() < EPS);
     assert!(tzyx(0.1, std::f64::consts::FRAC_PI_2).is_none());
 }
@@ -95,12 +99,14 @@ fn m2c_hand_derived_centripetal_and_munk_terms() {
     let m = Matrix6::from_diagonal(&Vector6::new(17.5, 24.7, 26.6, 0.28, 0.28, 0.28));
     // Surge with yaw: C ν = [0, m11 u r, 0, 0, 0, 0]ᵀ... with sign of -S(M11 ν1) ν2.
     let (u, r) = (1.2, 0.4);
-    let f = m2c(&m, &Vector6::new(u, 0.0, 0.0, 0.0, 0.0, r)) * Vector6::new(u, 0.0, 0.0, 0.0, 0.0, r);
+    let f =
+        m2c(&m, &Vector6::new(u, 0.0, 0.0, 0.0, 0.0, r)) * Vector6::new(u, 0.0, 0.0, 0.0, 0.0, r);
     assert!((f[1] - 17.5 * u * r).abs() < 1e-12);
     assert!(f[0].abs() < 1e-12 && f[5].abs() < 1e-12);
     // Surge with sway: the Munk moment N = (m22 − m11) u v.
     let v = -0.5;
-    let f = m2c(&m, &Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0)) * Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0);
+    let f =
+        m2c(&m, &Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0)) * Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0);
     assert!((f[5] - (24.7 - 17.5) * u * v).abs() < 1e-12);
     // m2c uses only the symmetric part of M.
     let mut skewed = m;
@@ -124,7 +130,10 @@ fn gvect_hand_cases() {
     let phi = 0.2;
     let g = gvect(100.0, 100.0, 0.0, phi, &below, &zero);
     assert!((g[3] - 0.02 * 100.0 * phi.sin()).abs() < 1e-12);
-    assert!(g[3] > 0.0, "roll moment must restore: ṗ ∝ −g_K < 0 for φ > 0");
+    assert!(
+        g[3] > 0.0,
+        "roll moment must restore: ṗ ∝ −g_K < 0 for φ > 0"
+    );
     let theta = -0.15;
     let g = gvect(100.0, 100.0, theta, 0.0, &below, &zero);
     assert!((g[4] - 0.02 * 100.0 * theta.sin()).abs() < 1e-12);

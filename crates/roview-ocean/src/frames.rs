@@ -39,7 +39,8 @@ pub fn world_from_body_rotation(phi_rad: f64, theta_rad: f64, psi_rad: f64) -> D
 
 /// Euler angles (φ, θ, ψ) in radians of a world rotation; ψ in (−π, π].
 pub fn euler_from_world_rotation(world_from_body: DQuat) -> (f64, f64, f64) {
-    let ned_from_body = DMat3::from_quat(DQuat::from_mat3(&WORLD_FROM_NED).conjugate() * world_from_body);
+    let ned_from_body =
+        DMat3::from_quat(DQuat::from_mat3(&WORLD_FROM_NED).conjugate() * world_from_body);
     // Rzyx elements (row, col): R31 = −sin θ, R32 = cos θ sin φ, R33 = cos θ cos φ,
     // R21 = sin ψ cos θ, R11 = cos ψ cos θ. glam matrices are column-major.
     let r = |row: usize, col: usize| ned_from_body.col(col)[row];

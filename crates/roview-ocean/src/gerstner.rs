@@ -45,7 +45,8 @@ impl GerstnerWave {
     }
 
     fn phase(&self, x0: DVec2, t_s: f64) -> f64 {
-        self.wavenumber() * self.direction().dot(x0) - self.angular_frequency() * t_s + self.phase_rad
+        self.wavenumber() * self.direction().dot(x0) - self.angular_frequency() * t_s
+            + self.phase_rad
     }
 }
 

@@ -114,7 +114,9 @@ impl Current {
         if depth_m < 0.0 || self.surface_speed_mps == 0.0 {
             return DVec3::ZERO;
         }
-        world_from_compass(self.toward_rad) * self.surface_speed_mps * (-depth_m / self.falloff_depth_m).exp()
+        world_from_compass(self.toward_rad)
+            * self.surface_speed_mps
+            * (-depth_m / self.falloff_depth_m).exp()
     }
 }
 
@@ -154,7 +156,8 @@ impl Ocean {
     /// difference over 1 ms of the analytic field).
     pub fn surface_vertical_velocity_mps(&self, x_m: f64, z_m: f64, t_s: f64) -> f64 {
         const H: f64 = 5e-4;
-        (self.surface_height_m(x_m, z_m, t_s + H) - self.surface_height_m(x_m, z_m, t_s - H)) / (2.0 * H)
+        (self.surface_height_m(x_m, z_m, t_s + H) - self.surface_height_m(x_m, z_m, t_s - H))
+            / (2.0 * H)
     }
 
     /// Velocity of the water at a world point: the current at its depth plus

@@ -5,8 +5,8 @@
 
 use glam::DVec3;
 use roview_ocean::frames::{
-    KNOT_MPS, euler_from_world_rotation, heading_deg_from_yaw, ned_from_world, world_from_body_rotation,
-    world_from_compass, world_from_ned,
+    KNOT_MPS, euler_from_world_rotation, heading_deg_from_yaw, ned_from_world,
+    world_from_body_rotation, world_from_compass, world_from_ned,
 };
 use roview_ocean::{Current, Ocean, SeaPreset};
 
@@ -24,7 +24,10 @@ fn height_inverts_the_horizontal_displacement() {
 
 #[test]
 fn presets_order_by_wave_height() {
-    let h: Vec<f64> = SeaPreset::ALL.iter().map(|p| p.swell().max_height_m()).collect();
+    let h: Vec<f64> = SeaPreset::ALL
+        .iter()
+        .map(|p| p.swell().max_height_m())
+        .collect();
     assert_eq!(h[0], 0.0);
     assert!(h[1] < h[2] && h[2] < h[3]);
     // Inspection seas: gentle, a few decimetres crest to trough.
@@ -39,13 +42,15 @@ fn orbital_velocity_is_the_displacement_rate_and_decays_with_depth() {
     let ocean = Ocean::new(SeaPreset::Inspection);
     let (x, z, t, h) = (3.0, 7.0, 4.0, 1e-5);
     let v = ocean.swell.orbital_velocity_mps(DVec3::new(x, 0.0, z), t);
-    let fd = (ocean.swell.displacement(x, z, t + h) - ocean.swell.displacement(x, z, t - h)) / (2.0 * h);
+    let fd =
+        (ocean.swell.displacement(x, z, t + h) - ocean.swell.displacement(x, z, t - h)) / (2.0 * h);
     assert!((v - fd).length() < 1e-6, "{v} vs {fd}");
     let deep = ocean.swell.orbital_velocity_mps(DVec3::new(x, -15.0, z), t);
     assert!(deep.length() < 0.2 * v.length().max(1e-3));
     // Surface vertical velocity is the time rate of the height.
     let vy = ocean.surface_vertical_velocity_mps(x, z, t);
-    let fd = (ocean.surface_height_m(x, z, t + 1e-4) - ocean.surface_height_m(x, z, t - 1e-4)) / 2e-4;
+    let fd =
+        (ocean.surface_height_m(x, z, t + 1e-4) - ocean.surface_height_m(x, z, t - 1e-4)) / 2e-4;
     assert!((vy - fd).abs() < 1e-4);
 }
 
@@ -54,27 +59,45 @@ fn current_in_knots_with_depth_falloff() {
     let c = Current::from_knots(1.0, 90.0);
     let v = c.velocity_mps(0.0);
     assert!((v.length() - KNOT_MPS).abs() < 1e-12);
-    assert!((v.normalize() - DVec3::X).length() < 1e-12, "toward east is +x");
+    assert!(
+        (v.normalize() - DVec3::X).length() < 1e-12,
+        "toward east is +x"
+    );
     let deeper = c.velocity_mps(10.0).length();
     assert!((deeper / KNOT_MPS - (-10.0f64 / 30.0).exp()).abs() < 1e-12);
     assert_eq!(c.velocity_mps(-1.0), DVec3::ZERO);
     let mut ocean = Ocean::new(SeaPreset::Still);
     ocean.current = c;
-    assert_eq!(ocean.water_velocity_mps(DVec3::new(0.0, 1.0, 0.0), 0.0), DVec3::ZERO);
+    assert_eq!(
+        ocean.water_velocity_mps(DVec3::new(0.0, 1.0, 0.0), 0.0),
+        DVec3::ZERO
+    );
 }
 
 #[test]
 fn frames_map_compass_and_euler_consistently() {
-    assert!((world_from_compass(0.0) - DVec3::NEG_Z).length() < 1e-12, "north is −z");
-    assert!((world_from_compass(90f64.to_radians()) - DVec3::X).length() < 1e-12, "east is +x");
-    assert!((world_from_ned(DVec3::Z) - DVec3::NEG_Y).length() < 1e-12, "down is −y");
+    assert!(
+        (world_from_compass(0.0) - DVec3::NEG_Z).length() < 1e-12,
+        "north is −z"
+    );
+    assert!(
+        (world_from_compass(90f64.to_radians()) - DVec3::X).length() < 1e-12,
+        "east is +x"
+    );
+    assert!(
+        (world_from_ned(DVec3::Z) - DVec3::NEG_Y).length() < 1e-12,
+        "down is −y"
+    );
     let v = DVec3::new(1.0, -2.0, 3.0);
     assert!((ned_from_world(world_from_ned(v)) - v).length() < 1e-12);
     // Body forward at heading 90° points east; body down points world −y.
     let q = world_from_body_rotation(0.0, 0.0, 90f64.to_radians());
     assert!((q * DVec3::X - DVec3::X).length() < 1e-12);
     assert!((q * DVec3::Z - DVec3::NEG_Y).length() < 1e-12);
-    assert!((q * DVec3::Y - DVec3::Z).length() < 1e-12, "starboard of east-facing is south (+z)");
+    assert!(
+        (q * DVec3::Y - DVec3::Z).length() < 1e-12,
+        "starboard of east-facing is south (+z)"
+    );
     for &(phi, theta, psi) in &[(0.1, -0.2, 2.5), (0.0, 0.0, -1.0), (-0.3, 0.4, 0.2)] {
         let (a, b, c) = euler_from_world_rotation(world_from_body_rotation(phi, theta, psi));
         assert!((a - phi).abs() < 1e-12 && (b - theta).abs() < 1e-12 && (c - psi).abs() < 1e-12);

@@ -99,7 +99,13 @@ impl InputLog {
         serde_json::to_writer(&mut out, &header)?;
         out.write_all(b"\n")?;
         for (step, command) in &self.commands {
-            serde_json::to_writer(&mut out, &Entry { step: *step, command: *command })?;
+            serde_json::to_writer(
+                &mut out,
+                &Entry {
+                    step: *step,
+                    command: *command,
+                },
+            )?;
             out.write_all(b"\n")?;
         }
         out.flush()
@@ -122,7 +128,10 @@ impl InputLog {
         if header.format != FORMAT || header.version != VERSION {
             return Err(err(
                 1,
-                format!("not a {FORMAT} v{VERSION} (found {} v{})", header.format, header.version),
+                format!(
+                    "not a {FORMAT} v{VERSION} (found {} v{})",
+                    header.format, header.version
+                ),
             ));
         }
         header
@@ -136,15 +145,25 @@ impl InputLog {
             if line.trim().is_empty() {
                 continue;
             }
-            let entry: Entry = serde_json::from_str(&line).map_err(|e| err(i + 1, format!("bad entry: {e}")))?;
+            let entry: Entry =
+                serde_json::from_str(&line).map_err(|e| err(i + 1, format!("bad entry: {e}")))?;
             if log.commands.last().is_some_and(|l| l.0 >= entry.step) {
-                return Err(err(i + 1, format!("step {} is not after the previous entry", entry.step)));
+                return Err(err(
+                    i + 1,
+                    format!("step {} is not after the previous entry", entry.step),
+                ));
             }
             let s = entry.command.sticks.to_array();
             if s.iter().any(|v| !(v.is_finite() && v.abs() <= 1.0))
-                || entry.command.thrust_n.is_some_and(|t| t.iter().any(|v| !v.is_finite()))
+                || entry
+                    .command
+                    .thrust_n
+                    .is_some_and(|t| t.iter().any(|v| !v.is_finite()))
             {
-                return Err(err(i + 1, "sticks must be finite in -1..1 and thrust finite".into()));
+                return Err(err(
+                    i + 1,
+                    "sticks must be finite in -1..1 and thrust finite".into(),
+                ));
             }
             log.commands.push((entry.step, entry.command));
         }

@@ -29,11 +29,11 @@ pub mod telemetry;
 
 pub use command::Command;
 pub use input_log::{InputLog, InputLogError};
+/// The frame conventions, re-exported from the ocean crate where they live.
+pub use roview_ocean::frames;
 pub use run::{RunSummary, run};
 pub use scenario::{Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
 pub use sim_config::{DEFAULT_STEP_HZ, SimConfig};
 pub use sim_error::SimError;
 pub use telemetry::Telemetry;
-/// The frame conventions, re-exported from the ocean crate where they live.
-pub use roview_ocean::frames;

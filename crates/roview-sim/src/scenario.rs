@@ -160,7 +160,12 @@ struct Source<'a> {
 }
 
 impl Source<'_> {
-    fn error_at(&self, offset: usize, field: Option<&str>, message: impl Into<String>) -> ScenarioError {
+    fn error_at(
+        &self,
+        offset: usize,
+        field: Option<&str>,
+        message: impl Into<String>,
+    ) -> ScenarioError {
         let offset = offset.min(self.text.len());
         let before = &self.text[..offset];
         let line = before.matches('\n').count() + 1;
@@ -187,7 +192,10 @@ impl Source<'_> {
         let mut key = String::new();
         for line in self.text.split_inclusive('\n') {
             let trimmed = line.trim();
-            if let Some(name) = trimmed.strip_prefix("[[").and_then(|s| s.split("]]").next()) {
+            if let Some(name) = trimmed
+                .strip_prefix("[[")
+                .and_then(|s| s.split("]]").next())
+            {
                 let name = name.trim().to_string();
                 let n = match counts.iter_mut().find(|(k, _)| *k == name) {
                     Some((_, n)) => {
@@ -272,7 +280,14 @@ impl Scenario {
             src.error_at(offset, field.as_deref(), message)
         })?;
 
-        let duration_s = finite_in(&src, &raw.duration_s, f64::MIN_POSITIVE, 86_400.0, "duration_s")?;
+        let d = *raw.duration_s.get_ref();
+        if !(d.is_finite() && d > 0.0 && d <= 86_400.0) {
+            return Err(src.error(
+                &raw.duration_s,
+                format!("duration_s must be positive and at most 86400 s, got {d}"),
+            ));
+        }
+        let duration_s = d;
         let seed = match &raw.seed {
             None => 0,
             Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
@@ -301,11 +316,17 @@ impl Scenario {
                 if v[1] <= -seabed_depth_m {
                     return Err(src.error(
                         p,
-                        format!("start y = {} m is below the seabed at -{seabed_depth_m} m", v[1]),
+                        format!(
+                            "start y = {} m is below the seabed at -{seabed_depth_m} m",
+                            v[1]
+                        ),
                     ));
                 }
                 if v[0].abs() > 500.0 || v[2].abs() > 500.0 || v[1] > 50.0 {
-                    return Err(src.error(p, "start must lie within 500 m of the origin and below 50 m"));
+                    return Err(src.error(
+                        p,
+                        "start must lie within 500 m of the origin and below 50 m",
+                    ));
                 }
                 start.position_m = v;
             }
@@ -323,7 +344,14 @@ impl Scenario {
             if let Some(p) = &o.preset {
                 ocean.preset = SeaPreset::from_name(p.get_ref()).ok_or_else(|| {
                     let names: Vec<_> = SeaPreset::ALL.iter().map(|p| p.name()).collect();
-                    src.error(p, format!("unknown preset {:?}, expected one of {}", p.get_ref(), names.join(", ")))
+                    src.error(
+                        p,
+                        format!(
+                            "unknown preset {:?}, expected one of {}",
+                            p.get_ref(),
+                            names.join(", ")
+                        ),
+                    )
                 })?;
             }
             if let Some(c) = &o.current_kn {
@@ -354,7 +382,10 @@ impl Scenario {
         for entry in &raw.input {
             let t_s = finite_in(&src, &entry.t_s, 0.0, 86_400.0, "t_s")?;
             if t_s < last_t {
-                return Err(src.error(&entry.t_s, format!("t_s {t_s} is before the previous input at {last_t}")));
+                return Err(src.error(
+                    &entry.t_s,
+                    format!("t_s {t_s} is before the previous input at {last_t}"),
+                ));
             }
             last_t = t_s;
             let stick = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, ScenarioError> {
@@ -371,10 +402,18 @@ impl Scenario {
             };
             let thrust_n = match &entry.thrust_n {
                 None => None,
-                Some(t) if t.get_ref().iter().all(|x| x.is_finite() && x.abs() < 1e4) => Some(*t.get_ref()),
-                Some(t) => return Err(src.error(t, "thrust_n must be six finite values under 10 kN")),
+                Some(t) if t.get_ref().iter().all(|x| x.is_finite() && x.abs() < 1e4) => {
+                    Some(*t.get_ref())
+                }
+                Some(t) => {
+                    return Err(src.error(t, "thrust_n must be six finite values under 10 kN"));
+                }
             };
-            inputs.push(InputPoint { t_s, sticks, thrust_n });
+            inputs.push(InputPoint {
+                t_s,
+                sticks,
+                thrust_n,
+            });
         }
 
         Ok(Self {

@@ -4,7 +4,9 @@ use glam::{DQuat, DVec3, Vec3};
 use nalgebra::{Vector3, Vector6};
 use rapier3d::prelude::*;
 use roview_marine::{Actuator, ModelInput, PilotLaw, PilotObservation, VehicleModel};
-use roview_ocean::frames::{euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation};
+use roview_ocean::frames::{
+    euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation,
+};
 
 use crate::command::Command;
 use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
@@ -56,7 +58,10 @@ impl Sim {
     /// Builds the world: the vehicle at its start pose and the flat seabed.
     pub fn new(config: SimConfig) -> Result<Self, SimError> {
         if !(config.step_hz.is_finite() && config.step_hz > 0.0) {
-            return Err(SimError::InvalidConfig(format!("step_hz {} must be positive", config.step_hz)));
+            return Err(SimError::InvalidConfig(format!(
+                "step_hz {} must be positive",
+                config.step_hz
+            )));
         }
         let p = &config.vehicle;
         let mut world = PhysicsWorld::new();
@@ -67,7 +72,10 @@ impl Sim {
 
         let q = world_from_body_rotation(0.0, 0.0, config.start_heading_rad);
         let body = RigidBodyBuilder::dynamic()
-            .pose(Pose::from_parts(config.start_position_m.as_vec3(), q.as_quat()))
+            .pose(Pose::from_parts(
+                config.start_position_m.as_vec3(),
+                q.as_quat(),
+            ))
             // Roll and pitch held flat at the rigid-body level (paper 2.1).
             .locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Z)
             .gravity_scale(0.0)
@@ -164,7 +172,10 @@ impl Sim {
     /// continuously through the surface.
     fn submerged_fraction(&self, state: &VehicleState) -> f64 {
         let half_h = self.config.vehicle.size_m.z * 0.5;
-        let depth = self.config.ocean.depth_below_surface_m(state.position_m, self.time_s());
+        let depth = self
+            .config
+            .ocean
+            .depth_below_surface_m(state.position_m, self.time_s());
         let x = ((depth + half_h) / (2.0 * half_h)).clamp(0.0, 1.0);
         x * x * (3.0 - 2.0 * x)
     }
@@ -205,7 +216,8 @@ impl Sim {
                     top_depth_m,
                     coriolis_n: self.model.coriolis_force(&input),
                 };
-                self.pilot.step(&command.sticks, &observation, &self.config.vehicle, dt)
+                self.pilot
+                    .step(&command.sticks, &observation, &self.config.vehicle, dt)
             }
         };
         input.tau = self.actuator.step(&tau_c, dt);
@@ -235,7 +247,8 @@ impl Sim {
         let v_body = DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
         let omega_body = DVec3::new(state.nu[3], state.nu[4], state.nu[5]);
         let transport = omega_body.cross(v_body) * dt;
-        let mut v_world = world_from_body * (DVec3::new(nu_new[0], nu_new[1], nu_new[2]) + transport);
+        let mut v_world =
+            world_from_body * (DVec3::new(nu_new[0], nu_new[1], nu_new[2]) + transport);
         // Surface-breach constraint: once the frame's top reaches the
         // surface it may not rise faster than the surface itself.
         if top_depth_m <= 0.0 && fraction > 0.0 {
@@ -293,7 +306,10 @@ impl Sim {
             x_m: state.position_m.x,
             y_m: state.position_m.y,
             z_m: state.position_m.z,
-            depth_m: self.config.ocean.depth_below_surface_m(state.position_m, t_s),
+            depth_m: self
+                .config
+                .ocean
+                .depth_below_surface_m(state.position_m, t_s),
             altitude_m: self.altitude_m(state),
             heading_deg: heading_deg_from_yaw(psi),
             roll_deg: phi.to_degrees(),

@@ -99,10 +99,24 @@ fn hosted_vehicle_matches_rk4_of_the_fossen_ode() {
     }
     let error = (last - (start + world_from_ned(DVec3::new(x[0], x[1], x[2])))).length();
     eprintln!("final error {error:.4} m, worst {worst:.4} m over {travelled:.2} m");
-    assert!(travelled > 8.0, "the profile must move the vehicle: {travelled} m");
-    assert!(error < 0.01 * travelled, "final error {error} m over {travelled} m");
-    assert!(worst < 0.01 * travelled, "worst error {worst} m over {travelled} m");
+    assert!(
+        travelled > 8.0,
+        "the profile must move the vehicle: {travelled} m"
+    );
+    assert!(
+        error < 0.01 * travelled,
+        "final error {error} m over {travelled} m"
+    );
+    assert!(
+        worst < 0.01 * travelled,
+        "worst error {worst} m over {travelled} m"
+    );
     let heading_sim = sim.vehicle_state().euler_rad().2;
-    let dpsi = (heading_sim - x[3] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    assert!(dpsi.abs() < 0.01 * x[3].abs().max(0.5), "heading {heading_sim} vs {}", x[3]);
+    let dpsi = (heading_sim - x[3] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    assert!(
+        dpsi.abs() < 0.01 * x[3].abs().max(0.5),
+        "heading {heading_sim} vs {}",
+        x[3]
+    );
 }

@@ -10,14 +10,21 @@ use roview_sim::{Command, Sim, SimConfig, Telemetry};
 
 fn sticks(surge: f64, sway: f64, heave: f64, yaw: f64) -> Command {
     Command {
-        sticks: Sticks { surge, sway, heave, yaw },
+        sticks: Sticks {
+            surge,
+            sway,
+            heave,
+            yaw,
+        },
         thrust_n: None,
     }
 }
 
 fn run(sim: &mut Sim, command: Command, seconds: f64) -> Vec<Telemetry> {
     let steps = (seconds / sim.dt_s()).round() as usize;
-    (0..steps).map(|_| sim.step(&command).expect("finite state")).collect()
+    (0..steps)
+        .map(|_| sim.step(&command).expect("finite state"))
+        .collect()
 }
 
 fn open_water() -> Sim {
@@ -39,14 +46,20 @@ fn full_surge_settles_at_design_speed() {
     assert!(within(u, 1.5, 0.02), "surge {u}");
     // Reverse is slower to build (30% less thrust) but reaches the same envelope.
     let mut sim = open_water();
-    let u = run(&mut sim, sticks(-1.0, 0.0, 0.0, 0.0), 15.0).last().unwrap().u_mps;
+    let u = run(&mut sim, sticks(-1.0, 0.0, 0.0, 0.0), 15.0)
+        .last()
+        .unwrap()
+        .u_mps;
     assert!(within(u, -1.5, 0.02), "reverse surge {u}");
 }
 
 #[test]
 fn full_sway_and_yaw_settle_at_design_rates() {
     let mut sim = open_water();
-    let v = run(&mut sim, sticks(0.0, 1.0, 0.0, 0.0), 15.0).last().unwrap().v_mps;
+    let v = run(&mut sim, sticks(0.0, 1.0, 0.0, 0.0), 15.0)
+        .last()
+        .unwrap()
+        .v_mps;
     assert!(within(v, 1.125, 0.02), "sway {v}");
     let mut sim = open_water();
     let rows = run(&mut sim, sticks(0.0, 0.0, 0.0, 1.0), 10.0);
@@ -55,7 +68,10 @@ fn full_sway_and_yaw_settle_at_design_rates() {
     // Positive yaw turns to starboard: the compass heading increases.
     assert!(rows[479].heading_deg > 1.0 && rows[479].heading_deg < 180.0);
     // Roll and pitch stay flat.
-    assert!(rows.iter().all(|t| t.roll_deg.abs() < 1e-3 && t.pitch_deg.abs() < 1e-3));
+    assert!(
+        rows.iter()
+            .all(|t| t.roll_deg.abs() < 1e-3 && t.pitch_deg.abs() < 1e-3)
+    );
 }
 
 #[test]
@@ -64,11 +80,17 @@ fn full_heave_rises_and_dives_near_design_speed() {
     config.start_position_m = DVec3::new(0.0, -40.0, 0.0);
     config.seabed_depth_m = 200.0;
     let mut sim = Sim::new(config.clone()).unwrap();
-    let w = run(&mut sim, sticks(0.0, 0.0, 1.0, 0.0), 10.0).last().unwrap().w_mps;
+    let w = run(&mut sim, sticks(0.0, 0.0, 1.0, 0.0), 10.0)
+        .last()
+        .unwrap()
+        .w_mps;
     // The 2% net weight costs a few mm/s against the tracking gain.
     assert!(within(w, -1.41, 0.03), "rise {w}");
     let mut sim = Sim::new(config).unwrap();
-    let w = run(&mut sim, sticks(0.0, 0.0, -1.0, 0.0), 10.0).last().unwrap().w_mps;
+    let w = run(&mut sim, sticks(0.0, 0.0, -1.0, 0.0), 10.0)
+        .last()
+        .unwrap()
+        .w_mps;
     assert!(within(w, 1.41, 0.03), "dive {w}");
 }
 
@@ -79,7 +101,10 @@ fn released_sticks_coast_down_on_drag_alone() {
     run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 12.0);
     let coast = run(&mut sim, Command::default(), 8.0);
     // The thrusters never push against the motion.
-    assert!(coast.iter().all(|t| t.tau_x_n >= -1e-6), "braking thrust while coasting");
+    assert!(
+        coast.iter().all(|t| t.tau_x_n >= -1e-6),
+        "braking thrust while coasting"
+    );
     // Once the command filter and thruster lag have died away (after 3 s),
     // the deceleration is the drag's: m_eff du/dt = −(X_u + X_|u|u |u|) u.
     let m_eff = p.mass_kg + p.added_mass[0];
@@ -89,8 +114,16 @@ fn released_sticks_coast_down_on_drag_alone() {
         let decel = (b.u_mps - a.u_mps) / (2.0 * dt);
         let u = coast[k].u_mps;
         let expected = -p.drag(0, u) / m_eff;
-        assert!(coast[k].tau_x_n.abs() < 0.05, "thrust not yet off: {}", coast[k].tau_x_n);
-        assert!(within(decel, expected, 0.03), "t={}: {decel} vs {expected}", coast[k].t_s);
+        assert!(
+            coast[k].tau_x_n.abs() < 0.05,
+            "thrust not yet off: {}",
+            coast[k].tau_x_n
+        );
+        assert!(
+            within(decel, expected, 0.03),
+            "t={}: {decel} vs {expected}",
+            coast[k].t_s
+        );
     }
     // Integrated from 3 s on, drag alone predicts the speed at 8 s.
     let mut u = coast[720].u_mps;
@@ -119,7 +152,10 @@ fn unpowered_vehicle_sinks_gently_at_the_weight_drag_balance() {
     let mut config = SimConfig::open_water(VehicleParameters::bluerov2());
     config.start_position_m = DVec3::new(0.0, -10.0, 0.0);
     let mut sim = Sim::new(config).unwrap();
-    let w = run(&mut sim, Command::default(), 10.0).last().unwrap().w_mps;
+    let w = run(&mut sim, Command::default(), 10.0)
+        .last()
+        .unwrap()
+        .w_mps;
     assert!(w < -0.05, "bluerov2 should float up, w = {w}");
 }
 
@@ -132,7 +168,10 @@ fn thruster_reaches_63_percent_in_one_time_constant() {
         thrust_n: Some([40.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
     };
     let rows = run(&mut sim, cmd, 1.0);
-    let at = rows.iter().find(|t| t.t_s >= p.actuator_time_constant_s - 1e-9).unwrap();
+    let at = rows
+        .iter()
+        .find(|t| t.t_s >= p.actuator_time_constant_s - 1e-9)
+        .unwrap();
     let frac = at.tau_x_n / 40.0;
     assert!((frac - 0.632).abs() < 0.01, "{frac} at {} s", at.t_s);
     // And saturation holds the applied thrust at the limit.
@@ -154,12 +193,28 @@ fn heave_fades_near_the_surface_and_the_body_never_breaches() {
     let mut sim = Sim::new(config).unwrap();
     let rows = run(&mut sim, sticks(0.0, 0.0, 1.0, 0.0), 30.0);
     let deep = rows.iter().find(|t| t.depth_m < 4.0).unwrap();
-    let shallow = rows.iter().find(|t| t.depth_m < half_h + 0.3).expect("reaches the surface");
-    assert!(deep.tau_z_n < -20.0, "full upward thrust at depth: {}", deep.tau_z_n);
-    assert!(shallow.tau_z_n.abs() < 0.5 * deep.tau_z_n.abs(), "fade: {} vs {}", shallow.tau_z_n, deep.tau_z_n);
+    let shallow = rows
+        .iter()
+        .find(|t| t.depth_m < half_h + 0.3)
+        .expect("reaches the surface");
+    assert!(
+        deep.tau_z_n < -20.0,
+        "full upward thrust at depth: {}",
+        deep.tau_z_n
+    );
+    assert!(
+        shallow.tau_z_n.abs() < 0.5 * deep.tau_z_n.abs(),
+        "fade: {} vs {}",
+        shallow.tau_z_n,
+        deep.tau_z_n
+    );
     for t in &rows {
         let top_depth = t.depth_m - half_h;
-        assert!(top_depth > -0.01, "breach at t={}: top {top_depth} m", t.t_s);
+        assert!(
+            top_depth > -0.01,
+            "breach at t={}: top {top_depth} m",
+            t.t_s
+        );
     }
     // It gets close to the surface: the fade stops it, not a gap.
     assert!(rows.iter().any(|t| t.depth_m - half_h < 0.3));
@@ -175,7 +230,10 @@ fn a_vehicle_dropped_from_the_quay_enters_the_water_smoothly() {
     // Falls at g at first, then is caught by the water within a second.
     let v1 = rows[23].w_mps;
     assert!((v1 - 9.81 * 0.1).abs() < 0.05, "free fall {v1}");
-    let entry = rows.iter().position(|t| t.submerged_fraction > 0.999).unwrap();
+    let entry = rows
+        .iter()
+        .position(|t| t.submerged_fraction > 0.999)
+        .unwrap();
     assert!(rows[entry].t_s < 1.2);
     for pair in rows.windows(2) {
         assert!((pair[1].submerged_fraction - pair[0].submerged_fraction).abs() < 0.2);
@@ -195,7 +253,11 @@ fn a_current_carries_an_unpowered_vehicle_downstream() {
     let last = rows.last().unwrap();
     let expected = config.ocean.current.velocity_mps(last.depth_m).x;
     // Heading 0 (north): an eastward current is a sway to starboard.
-    assert!(within(last.v_mps, expected, 0.05), "{} vs {expected}", last.v_mps);
+    assert!(
+        within(last.v_mps, expected, 0.05),
+        "{} vs {expected}",
+        last.v_mps
+    );
     assert!(last.x_m > 5.0);
 }
 
@@ -210,7 +272,11 @@ fn the_seabed_stops_a_sinking_vehicle_and_the_altimeter_sees_it() {
     let expected = 20.0 - first.depth_m - half_h;
     assert!((first.altitude_m.unwrap() - expected).abs() < 0.01);
     let last = rows.last().unwrap();
-    assert!(last.altitude_m.unwrap().abs() < 0.02, "rests on the seabed: {:?}", last.altitude_m);
+    assert!(
+        last.altitude_m.unwrap().abs() < 0.02,
+        "rests on the seabed: {:?}",
+        last.altitude_m
+    );
     assert!(last.w_mps.abs() < 0.01);
 }
 
@@ -223,7 +289,17 @@ fn non_finite_state_is_caught_not_written() {
         thrust_n: Some([f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0]),
     };
     let err = sim.step(&bad).unwrap_err();
-    assert!(matches!(err, roview_sim::SimError::NonFinite { quantity: "thrust", step: 120, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            roview_sim::SimError::NonFinite {
+                quantity: "thrust",
+                step: 120,
+                ..
+            }
+        ),
+        "{err}"
+    );
     // A vehicle whose mass matrix is singular reports, rather than sitting still.
     let mut p = VehicleParameters::roview();
     p.mass_kg = 0.0;
@@ -231,7 +307,16 @@ fn non_finite_state_is_caught_not_written() {
     p.inertia_kgm2 = nalgebra::Vector3::zeros();
     let mut sim = Sim::new(SimConfig::open_water(p)).unwrap();
     let err = sim.step(&Command::default()).unwrap_err();
-    assert!(matches!(err, roview_sim::SimError::NonFinite { quantity: "acceleration", .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            roview_sim::SimError::NonFinite {
+                quantity: "acceleration",
+                ..
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]
@@ -244,10 +329,26 @@ fn full_surge_holds_its_heading_despite_the_munk_moment() {
         config.start_position_m = DVec3::new(0.0, -10.0, 0.0);
         config.start_heading_rad = heading_deg.to_radians();
         let mut sim = Sim::new(config).unwrap();
-        let rows = run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 20.0);
+        run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 8.0);
+        // A brief sideslip nudge at full speed, then hands off the right stick.
+        run(&mut sim, sticks(1.0, 0.3, 0.0, 0.0), 0.5);
+        let nudged = run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 0.1)
+            .last()
+            .unwrap()
+            .heading_deg;
+        let rows = run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 12.0);
         let last = rows.last().unwrap();
-        let drift = (last.heading_deg - heading_deg + 180.0).rem_euclid(360.0) - 180.0;
-        assert!(drift.abs() < 0.5, "heading {heading_deg}: drifted {drift}°");
-        assert!(within(last.u_mps, 1.5, 0.02) && last.v_mps.abs() < 0.01, "{last:?}");
+        let drift = (last.heading_deg - nudged + 180.0).rem_euclid(360.0) - 180.0;
+        // Rate control, not heading hold: the nudge may leave a small offset,
+        // but the frame must not swing broadside (−90° without the feed-forward).
+        assert!(
+            drift.abs() < 15.0,
+            "heading {heading_deg}: drifted {drift}° after the nudge"
+        );
+        assert!(last.r_dps.abs() < 0.5, "still turning: {} °/s", last.r_dps);
+        assert!(
+            within(last.u_mps, 1.5, 0.02) && last.v_mps.abs() < 0.01,
+            "{last:?}"
+        );
     }
 }

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The whole test suite, on a fresh Debian-like machine or a developer's.
+#
+# As root (CI, a fresh machine) it first installs the system packages the
+# tests need; as a normal user it only checks for them and says what is
+# missing. Then it runs every test of the workspace against Cargo.lock.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Debian packages the suite uses:
+# - mesa-vulkan-drivers, libvulkan1: lavapipe, the software Vulkan driver
+#   the renderer's tests draw with on machines without a GPU.
+packages=(mesa-vulkan-drivers libvulkan1)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
+    echo "installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  else
+    echo "warning: missing system packages (install as root): ${missing[*]}" >&2
+  fi
+fi
+
+cargo test --workspace --locked

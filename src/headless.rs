@@ -1,0 +1,172 @@
+//! The headless runner: scenario or command log in, telemetry, results and
+//! the command log out.
+
+use std::fs::File;
+use std::io::{BufReader, BufWriter, IsTerminal, Write};
+use std::path::Path;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use roview_sim::{InputLog, Scenario, SimError, Telemetry, run};
+
+/// Why a headless run failed, with the exit code it maps to.
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    /// The scenario file is unusable (exit 2).
+    #[error("{0}")]
+    Scenario(#[from] roview_sim::ScenarioError),
+    /// The command log is unusable (exit 2).
+    #[error("{0}")]
+    Log(#[from] roview_sim::InputLogError),
+    /// The physics went non-finite (exit 3); outputs up to it are written.
+    #[error("{0}")]
+    Sim(SimError),
+    /// Writing the outputs failed (exit 1).
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being written.
+        context: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+impl HeadlessError {
+    /// The process exit code.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Scenario(_) | Self::Log(_) => 2,
+            Self::Sim(_) => 3,
+            Self::Io { .. } => 1,
+        }
+    }
+}
+
+fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> HeadlessError {
+    let context = context.into();
+    move |source| HeadlessError::Io { context, source }
+}
+
+/// `roview headless --scenario FILE --out DIR`.
+pub fn run_scenario(scenario_path: &Path, out: &Path) -> Result<(), HeadlessError> {
+    let scenario = Scenario::load(scenario_path)?;
+    let log = InputLog::from_scenario(&scenario);
+    execute(&log, &scenario_path.display().to_string(), out)
+}
+
+/// `roview replay --log FILE --out DIR`.
+pub fn replay(log_path: &Path, out: &Path) -> Result<(), HeadlessError> {
+    let name = log_path.display().to_string();
+    let file = File::open(log_path).map_err(io(format!("cannot open {name}")))?;
+    let log = InputLog::read(BufReader::new(file), &name)?;
+    execute(&log, &name, out)
+}
+
+fn execute(log: &InputLog, source: &str, out: &Path) -> Result<(), HeadlessError> {
+    std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
+    let log_path = out.join("inputs.log");
+    let file =
+        File::create(&log_path).map_err(io(format!("cannot write {}", log_path.display())))?;
+    log.write(BufWriter::new(file))
+        .map_err(io(format!("cannot write {}", log_path.display())))?;
+
+    let csv_path = out.join("telemetry.csv");
+    let file =
+        File::create(&csv_path).map_err(io(format!("cannot write {}", csv_path.display())))?;
+    let mut csv = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(BufWriter::new(file));
+    csv.write_record(Telemetry::COLUMNS)
+        .map_err(|e| csv_error(&csv_path, e))?;
+
+    let progress = Progress::new(log.steps);
+    let wall = Instant::now();
+    let mut step = 0u64;
+    let (summary, sim_error) = run(log, |row: &Telemetry| {
+        step += 1;
+        progress.tick(step);
+        csv.serialize(row)
+    })
+    .map_err(|e| csv_error(&csv_path, e))?;
+    progress.finish();
+    csv.flush()
+        .map_err(io(format!("cannot write {}", csv_path.display())))?;
+    let wall_s = wall.elapsed().as_secs_f64();
+    tracing::info!(
+        "ran {} steps ({:.1} s simulated) in {:.2} s: {:.0}x real time",
+        summary.steps,
+        summary.sim_time_s,
+        wall_s,
+        summary.sim_time_s / wall_s.max(1e-9)
+    );
+
+    let mut results = serde_json::to_value(&summary).unwrap_or_default();
+    if let Some(map) = results.as_object_mut() {
+        map.insert("source".into(), source.into());
+        let outcome = if sim_error.is_some() {
+            "non_finite"
+        } else {
+            "completed"
+        };
+        map.insert("outcome".into(), outcome.into());
+    }
+    let results_path = out.join("results.json");
+    let mut file = File::create(&results_path)
+        .map_err(io(format!("cannot write {}", results_path.display())))?;
+    serde_json::to_writer_pretty(&mut file, &results)
+        .map_err(std::io::Error::from)
+        .and_then(|()| file.write_all(b"\n"))
+        .map_err(io(format!("cannot write {}", results_path.display())))?;
+    match sim_error {
+        Some(e) => Err(HeadlessError::Sim(e)),
+        None => Ok(()),
+    }
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> HeadlessError {
+    HeadlessError::Io {
+        context: format!("cannot write {}", path.display()),
+        source: e.into(),
+    }
+}
+
+/// A progress bar on a terminal; a log line every 10% elsewhere, on runs
+/// long enough to want one.
+struct Progress {
+    bar: Option<ProgressBar>,
+    total: u64,
+    tenth: u64,
+}
+
+impl Progress {
+    const LONG_RUN_STEPS: u64 = 24_000;
+
+    fn new(total: u64) -> Self {
+        let long = total >= Self::LONG_RUN_STEPS;
+        let bar = (long && std::io::stderr().is_terminal()).then(|| {
+            let bar = ProgressBar::new(total);
+            if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} steps {eta}") {
+                bar.set_style(style);
+            }
+            bar
+        });
+        let tenth = if long && bar.is_none() { total / 10 } else { 0 };
+        Self { bar, total, tenth }
+    }
+
+    fn tick(&self, step: u64) {
+        if let Some(bar) = &self.bar {
+            if step.is_multiple_of(240) {
+                bar.set_position(step);
+            }
+        } else if self.tenth > 0 && step.is_multiple_of(self.tenth) {
+            tracing::info!("{}% ({step}/{} steps)", step * 100 / self.total, self.total);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
