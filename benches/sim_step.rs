@@ -25,6 +25,7 @@ fn command() -> Command {
             ..Default::default()
         },
         thrust_n: None,
+        ..Default::default()
     }
 }
 

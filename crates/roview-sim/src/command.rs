@@ -2,6 +2,7 @@
 //! step boundary.
 
 use roview_marine::Sticks;
+use roview_tether::Reel;
 use serde::{Deserialize, Serialize};
 
 /// One step's inputs. The simulation reads nothing else from outside: no
@@ -15,4 +16,11 @@ pub struct Command {
     /// and lagged by the thruster model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_n: Option<[f64; 6]>,
+    /// What the reel does this step.
+    #[serde(default, skip_serializing_if = "is_hold")]
+    pub reel: Reel,
+}
+
+fn is_hold(reel: &Reel) -> bool {
+    *reel == Reel::Hold
 }

@@ -2,7 +2,8 @@
 //! the ocean, advanced in fixed steps by commands, with telemetry, scenario
 //! files and a command log that replays bit for bit.
 //!
-//! May depend on roview-marine, roview-ocean, rapier3d, glam and nalgebra
+//! May depend on roview-marine, roview-ocean, roview-tether, rapier3d,
+//! parry3d, glam and nalgebra
 //! (plus serde/toml/csv for its files). Never on rendering, windowing or
 //! the clock: the step knows only `dt` and a counter.
 //!
@@ -11,7 +12,7 @@
 //! use roview_sim::{Command, Sim, SimConfig};
 //!
 //! let mut sim = Sim::new(SimConfig::open_water(VehicleParameters::roview())).unwrap();
-//! let full_ahead = Command { sticks: Sticks { surge: 1.0, ..Default::default() }, thrust_n: None };
+//! let full_ahead = Command { sticks: Sticks { surge: 1.0, ..Default::default() }, ..Default::default() };
 //! for _ in 0..240 {
 //!     sim.step(&full_ahead).unwrap();
 //! }
@@ -20,6 +21,7 @@
 
 pub mod command;
 pub mod input_log;
+pub mod obstacle;
 pub mod run;
 pub mod scenario;
 pub mod sim;
@@ -29,11 +31,13 @@ pub mod telemetry;
 
 pub use command::Command;
 pub use input_log::{InputLog, InputLogError};
+pub use obstacle::ObstacleSpec;
 /// The frame conventions, re-exported from the ocean crate where they live.
 pub use roview_ocean::frames;
+pub use roview_tether::{Reel, Tether, TetherParameters, TetherState};
 pub use run::{RunSummary, run};
 pub use scenario::{Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
-pub use sim_config::{DEFAULT_STEP_HZ, SimConfig};
+pub use sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 pub use sim_error::SimError;
 pub use telemetry::Telemetry;

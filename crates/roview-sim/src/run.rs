@@ -33,6 +33,12 @@ pub struct RunSummary {
     pub max_speed_mps: f64,
     /// Why the run stopped early, if it did.
     pub error: Option<String>,
+    /// The tether's topside anchor, world frame, m (absent untethered).
+    pub tether_anchor_m: Option<[f64; 3]>,
+    /// Highest tether strain (tension over rated), 0..1.
+    pub tether_max_strain: Option<f64>,
+    /// Time spent snagged, s.
+    pub tether_snagged_s: Option<f64>,
 }
 
 /// Runs `log` to its end, handing each step's telemetry to `on_step`.
@@ -56,6 +62,11 @@ pub fn run<E>(
             return Ok((summary, Some(e)));
         }
     };
+    if let Some(t) = &log.config.tether {
+        summary.tether_anchor_m = Some(t.anchor_m.to_array());
+        summary.tether_max_strain = Some(0.0);
+        summary.tether_snagged_s = Some(0.0);
+    }
     let start = sim.vehicle_state().position_m;
     let mut last = [start.x, start.y, start.z];
     summary.final_position_m = last;
@@ -81,6 +92,14 @@ pub fn run<E>(
         summary.max_depth_m = summary.max_depth_m.max(row.depth_m);
         if let Some(a) = row.altitude_m {
             summary.min_altitude_m = Some(summary.min_altitude_m.map_or(a, |m: f64| m.min(a)));
+        }
+        if let (Some(strain), Some(max)) = (row.tether_strain, summary.tether_max_strain.as_mut()) {
+            *max = max.max(strain);
+        }
+        if let Some(snagged) = summary.tether_snagged_s.as_mut()
+            && row.tether_state == "snagged"
+        {
+            *snagged += summary.dt_s;
         }
         summary.steps = step + 1;
         summary.sim_time_s = row.t_s;

@@ -28,8 +28,11 @@ use roview_ocean::{Current, Ocean, SeaPreset};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
+use roview_tether::{Reel, TetherParameters};
+
 use crate::command::Command;
-use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig};
+use crate::obstacle::ObstacleSpec;
+use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 
 /// A scenario file that cannot be used, located in its source.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -76,6 +79,19 @@ pub struct InputPoint {
     pub sticks: Sticks,
     /// Optional open-loop thrust that bypasses the pilot law.
     pub thrust_n: Option<[f64; 6]>,
+    /// The reel command held with it.
+    pub reel: Reel,
+}
+
+/// The umbilical as the scenario sets it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TetherSettings {
+    /// Paid out at deployment, m.
+    pub deployed_m: f64,
+    /// Reel capacity, m.
+    pub capacity_m: f64,
+    /// Topside anchor, world frame, m.
+    pub anchor_m: [f64; 3],
 }
 
 /// A validated scenario.
@@ -97,6 +113,10 @@ pub struct Scenario {
     pub seabed_depth_m: f64,
     /// The input schedule.
     pub inputs: Vec<InputPoint>,
+    /// The umbilical, when enabled.
+    pub tether: Option<TetherSettings>,
+    /// Structure for tether drills.
+    pub obstacles: Vec<ObstacleSpec>,
 }
 
 // --- the file as written -------------------------------------------------
@@ -111,8 +131,34 @@ struct RawScenario {
     ocean: Option<RawOcean>,
     vehicle: Option<RawVehicle>,
     scene: Option<RawScene>,
+    tether: Option<RawTether>,
     #[serde(default)]
     input: Vec<RawInput>,
+    #[serde(default)]
+    obstacle: Vec<RawObstacle>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTether {
+    enabled: Option<Spanned<bool>>,
+    deployed_m: Option<Spanned<f64>>,
+    capacity_m: Option<Spanned<f64>>,
+    anchor_m: Option<Spanned<[f64; 3]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObstacle {
+    kind: Spanned<String>,
+    position_m: Option<Spanned<[f64; 3]>>,
+    radius_m: Option<Spanned<f64>>,
+    height_m: Option<Spanned<f64>>,
+    from_m: Option<Spanned<[f64; 3]>>,
+    to_m: Option<Spanned<[f64; 3]>>,
+    center_m: Option<Spanned<[f64; 3]>>,
+    size_m: Option<Spanned<[f64; 3]>>,
+    heading_deg: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -151,6 +197,7 @@ struct RawInput {
     heave: Option<Spanned<f64>>,
     yaw: Option<Spanned<f64>>,
     thrust_n: Option<Spanned<[f64; 6]>>,
+    reel: Option<Spanned<String>>,
 }
 
 /// Locates byte offsets of a source in lines, columns and field paths.
@@ -409,11 +456,85 @@ impl Scenario {
                     return Err(src.error(t, "thrust_n must be six finite values under 10 kN"));
                 }
             };
+            let reel = match &entry.reel {
+                None => Reel::Hold,
+                Some(r) => match r.get_ref().as_str() {
+                    "hold" => Reel::Hold,
+                    "pay_out" => Reel::PayOut,
+                    "reel_in" => Reel::ReelIn,
+                    other => {
+                        return Err(src.error(
+                            r,
+                            format!("unknown reel {other:?}, expected hold, pay_out or reel_in"),
+                        ));
+                    }
+                },
+            };
             inputs.push(InputPoint {
                 t_s,
                 sticks,
                 thrust_n,
+                reel,
             });
+        }
+
+        let start_point = DVec3::from_array(start.position_m);
+        let tether = match &raw.tether {
+            None => None,
+            Some(t) if t.enabled.as_ref().is_some_and(|e| !*e.get_ref()) => None,
+            Some(t) => {
+                let defaults = TetherParameters::default();
+                let capacity_m = match &t.capacity_m {
+                    None => defaults.capacity_m as f64,
+                    Some(v) => finite_in(&src, v, 2.0, 1000.0, "capacity_m")?,
+                };
+                let deployed_m = match &t.deployed_m {
+                    None => (defaults.deployed_m as f64).min(capacity_m),
+                    Some(v) => finite_in(
+                        &src,
+                        v,
+                        defaults.min_length_m as f64,
+                        capacity_m,
+                        "deployed_m (at most capacity_m)",
+                    )?,
+                };
+                let anchor_m = match &t.anchor_m {
+                    None => [start.position_m[0], 0.0, start.position_m[2]],
+                    Some(a) => {
+                        let v = *a.get_ref();
+                        if v.iter().any(|x| !x.is_finite()) || v[1] <= -seabed_depth_m {
+                            return Err(
+                                src.error(a, "anchor_m must be finite and above the seabed")
+                            );
+                        }
+                        v
+                    }
+                };
+                let reach = DVec3::from_array(anchor_m).distance(start_point);
+                if reach > capacity_m {
+                    let at = t.anchor_m.as_ref().map_or(0, |a| a.span().start);
+                    return Err(src.error_at(
+                        at,
+                        Some("tether.anchor_m"),
+                        format!("the start is {reach:.1} m from the anchor, beyond the {capacity_m} m reel"),
+                    ));
+                }
+                Some(TetherSettings {
+                    deployed_m,
+                    capacity_m,
+                    anchor_m,
+                })
+            }
+        };
+
+        let mut obstacles = Vec::with_capacity(raw.obstacle.len());
+        for o in &raw.obstacle {
+            let spec = parse_obstacle(&src, o, seabed_depth_m)?;
+            let (pose, shape) = spec.shape();
+            if shape.contains_point(&pose, start_point.as_vec3()) {
+                return Err(src.error(&o.kind, "the vehicle's start lies inside this obstacle"));
+            }
+            obstacles.push(spec);
         }
 
         Ok(Self {
@@ -425,6 +546,8 @@ impl Scenario {
             vehicle_profile,
             seabed_depth_m,
             inputs,
+            tether,
+            obstacles,
         })
     }
 
@@ -442,6 +565,7 @@ impl Scenario {
             let command = Command {
                 sticks: input.sticks,
                 thrust_n: input.thrust_n,
+                reel: input.reel,
             };
             match schedule.last_mut() {
                 Some(last) if last.0 == step => last.1 = command,
@@ -465,6 +589,106 @@ impl Scenario {
             start_position_m: DVec3::from_array(self.start.position_m),
             start_heading_rad: self.start.heading_deg.to_radians(),
             step_hz: self.step_hz,
+            tether: self.tether.as_ref().map(|t| TetherConfig {
+                parameters: TetherParameters {
+                    deployed_m: t.deployed_m as f32,
+                    capacity_m: t.capacity_m as f32,
+                    ..TetherParameters::default()
+                },
+                anchor_m: DVec3::from_array(t.anchor_m),
+            }),
+            obstacles: self.obstacles.clone(),
         }
     }
+}
+
+/// One `[[obstacle]]`: the fields its kind needs, and no others.
+fn parse_obstacle(
+    src: &Source,
+    o: &RawObstacle,
+    seabed_depth_m: f64,
+) -> Result<ObstacleSpec, ScenarioError> {
+    let kind = o.kind.get_ref().as_str();
+    let fields: [(&str, Option<usize>); 8] = [
+        ("position_m", o.position_m.as_ref().map(|v| v.span().start)),
+        ("radius_m", o.radius_m.as_ref().map(|v| v.span().start)),
+        ("height_m", o.height_m.as_ref().map(|v| v.span().start)),
+        ("from_m", o.from_m.as_ref().map(|v| v.span().start)),
+        ("to_m", o.to_m.as_ref().map(|v| v.span().start)),
+        ("center_m", o.center_m.as_ref().map(|v| v.span().start)),
+        ("size_m", o.size_m.as_ref().map(|v| v.span().start)),
+        (
+            "heading_deg",
+            o.heading_deg.as_ref().map(|v| v.span().start),
+        ),
+    ];
+    let allowed: &[&str] = match kind {
+        "pile" => &["position_m", "radius_m", "height_m"],
+        "beam" => &["from_m", "to_m", "radius_m"],
+        "plate" => &["center_m", "size_m", "heading_deg"],
+        other => {
+            return Err(src.error(
+                &o.kind,
+                format!("unknown obstacle kind {other:?}, expected pile, beam or plate"),
+            ));
+        }
+    };
+    for (name, at) in fields {
+        if let Some(at) = at
+            && !allowed.contains(&name)
+        {
+            return Err(src.error_at(at, None, format!("`{name}` does not apply to a {kind}")));
+        }
+    }
+    let missing = |name: &str| src.error(&o.kind, format!("a {kind} needs `{name}`"));
+    let point = |v: &Option<Spanned<[f64; 3]>>, name: &str| -> Result<[f64; 3], ScenarioError> {
+        let v = v.as_ref().ok_or_else(|| missing(name))?;
+        let p = *v.get_ref();
+        if p.iter().any(|x| !x.is_finite() || x.abs() > 1000.0) {
+            return Err(src.error(v, format!("{name} must be finite and within 1000 m")));
+        }
+        if p[1] < -seabed_depth_m - 1e-6 {
+            return Err(src.error(
+                v,
+                format!("{name} lies below the seabed at -{seabed_depth_m} m"),
+            ));
+        }
+        Ok(p)
+    };
+    let length = |v: &Option<Spanned<f64>>, name: &str, hi: f64| -> Result<f64, ScenarioError> {
+        let v = v.as_ref().ok_or_else(|| missing(name))?;
+        finite_in(src, v, 1e-3, hi, name)
+    };
+    Ok(match kind {
+        "pile" => ObstacleSpec::Pile {
+            position_m: point(&o.position_m, "position_m")?,
+            radius_m: length(&o.radius_m, "radius_m", 50.0)?,
+            height_m: length(&o.height_m, "height_m", 500.0)?,
+        },
+        "beam" => ObstacleSpec::Beam {
+            from_m: point(&o.from_m, "from_m")?,
+            to_m: point(&o.to_m, "to_m")?,
+            radius_m: length(&o.radius_m, "radius_m", 50.0)?,
+        },
+        _ => {
+            let center_m = point(&o.center_m, "center_m")?;
+            let size = o.size_m.as_ref().ok_or_else(|| missing("size_m"))?;
+            let size_m = *size.get_ref();
+            if size_m
+                .iter()
+                .any(|x| !(x.is_finite() && *x > 0.0 && *x <= 1000.0))
+            {
+                return Err(src.error(size, "size_m must be three positive lengths up to 1000 m"));
+            }
+            let heading_deg = match &o.heading_deg {
+                None => 0.0,
+                Some(h) => finite_in(src, h, -360.0, 360.0, "heading_deg")?,
+            };
+            ObstacleSpec::Plate {
+                center_m,
+                size_m,
+                heading_deg,
+            }
+        }
+    })
 }

@@ -4,9 +4,11 @@ use glam::{DQuat, DVec3, Vec3};
 use nalgebra::{Vector3, Vector6};
 use rapier3d::prelude::*;
 use roview_marine::{Actuator, ModelInput, PilotLaw, PilotObservation, VehicleModel};
+use roview_ocean::Ocean;
 use roview_ocean::frames::{
     euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation,
 };
+use roview_tether::{Obstacles, Tether, Water};
 
 use crate::command::Command;
 use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
@@ -15,6 +17,23 @@ use crate::telemetry::Telemetry;
 
 /// Longest downward ray for the altimeter, m.
 const ALTIMETER_RANGE_M: f64 = 200.0;
+
+/// The ocean at one instant, as the tether sees it.
+struct OceanAt<'a> {
+    ocean: &'a Ocean,
+    t_s: f64,
+}
+
+impl Water for OceanAt<'_> {
+    fn velocity_mps(&self, p: Vec3) -> Vec3 {
+        self.ocean
+            .water_velocity_mps(p.as_dvec3(), self.t_s)
+            .as_vec3()
+    }
+    fn is_submerged(&self, p: Vec3) -> bool {
+        self.ocean.depth_below_surface_m(p.as_dvec3(), self.t_s) > 0.0
+    }
+}
 
 /// The vehicle's kinematic state in both frames.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +71,9 @@ pub struct Sim {
     step_index: u64,
     dt_s: f64,
     last_submerged_fraction: f64,
+    tether: Option<Tether>,
+    obstacles: Obstacles,
+    tether_load_world_n: DVec3,
 }
 
 impl Sim {
@@ -94,20 +116,44 @@ impl Sim {
             .friction(0.3);
         let (vehicle, _) = world.insert(body, collider);
 
+        // The seabed and the scenario's structure: each shape is a rapier
+        // collider for the vehicle and a tether obstacle for the cable.
         let seabed_half_thickness = 1.0;
-        world.insert(
-            RigidBodyBuilder::fixed().translation(Vec3::new(
+        let mut shapes = vec![(
+            Pose::from_translation(Vec3::new(
                 0.0,
                 (-config.seabed_depth_m - seabed_half_thickness) as f32,
                 0.0,
             )),
-            ColliderBuilder::cuboid(
+            SharedShape::cuboid(
                 SEABED_HALF_EXTENT_M as Real,
                 seabed_half_thickness as Real,
                 SEABED_HALF_EXTENT_M as Real,
-            )
-            .friction(0.6),
-        );
+            ),
+        )];
+        shapes.extend(config.obstacles.iter().map(|o| o.shape()));
+        let mut obstacles = Obstacles::new();
+        let ground = world.insert_body(RigidBodyBuilder::fixed());
+        for (pose, shape) in shapes {
+            world.insert_collider(
+                ColliderBuilder::new(shape.clone())
+                    .position(pose)
+                    .friction(0.6),
+                Some(ground),
+            );
+            obstacles.push(pose, shape);
+        }
+        let tether = match &config.tether {
+            None => None,
+            Some(t) => Some(
+                Tether::new(
+                    t.parameters.clone(),
+                    t.anchor_m.as_vec3(),
+                    config.start_position_m.as_vec3(),
+                )
+                .map_err(SimError::InvalidConfig)?,
+            ),
+        };
 
         let model = VehicleModel::new(config.vehicle.clone());
         let actuator = Actuator::new(&config.vehicle);
@@ -123,6 +169,9 @@ impl Sim {
             step_index: 0,
             dt_s,
             last_submerged_fraction: 0.0,
+            tether,
+            obstacles,
+            tether_load_world_n: DVec3::ZERO,
         };
         sim.last_submerged_fraction = sim.submerged_fraction(&sim.vehicle_state());
         Ok(sim)
@@ -146,6 +195,16 @@ impl Sim {
     /// Simulation time, s (steps × dt: no clock).
     pub fn time_s(&self) -> f64 {
         self.step_index as f64 * self.dt_s
+    }
+
+    /// The umbilical, if the vehicle is tethered.
+    pub fn tether(&self) -> Option<&Tether> {
+        self.tether.as_ref()
+    }
+
+    /// The structure the cable and the vehicle can touch (seabed first).
+    pub fn obstacles(&self) -> &Obstacles {
+        &self.obstacles
     }
 
     /// The applied thruster wrench τ.
@@ -222,6 +281,12 @@ impl Sim {
         };
         input.tau = self.actuator.step(&tau_c, dt);
         self.check_finite(input.tau.as_slice(), "thrust")?;
+        // The cable's pull (last step's tension at the vehicle) acts at the
+        // vehicle origin, so it adds a force and no moment.
+        let load = body_from_world * self.tether_load_world_n;
+        for (i, f) in [load.x, load.y, load.z].into_iter().enumerate() {
+            input.tau[i] += f;
+        }
         let nu_dot = self.model.acceleration_flat(&input);
         self.check_finite(nu_dot.as_slice(), "acceleration")?;
 
@@ -260,6 +325,26 @@ impl Sim {
         }
         let w_world = world_from_body * DVec3::new(0.0, 0.0, nu_new[5]);
         self.check_finite(&[v_world.x, v_world.y, v_world.z, w_world.y], "velocity")?;
+
+        // The tether runs after the pilot step: it constrains the
+        // post-thrust velocity at the reach limit, then follows the vehicle.
+        if let Some(tether) = &mut self.tether {
+            let p = state.position_m.as_vec3();
+            let mass = self.config.vehicle.effective_mass()[0] as f32;
+            v_world = tether
+                .constrain_velocity(p, v_world.as_vec3(), mass, dt as f32)
+                .as_dvec3();
+            let next = state.position_m + v_world * dt;
+            let water = OceanAt { ocean, t_s };
+            tether.step(
+                dt as f32,
+                next.as_vec3(),
+                command.reel,
+                &self.obstacles,
+                &water,
+            );
+            self.tether_load_world_n = tether.load_on_vehicle_n().as_dvec3();
+        }
 
         let body = &mut self.world.bodies[self.vehicle];
         body.set_linvel(v_world.as_vec3(), true);
@@ -325,6 +410,10 @@ impl Sim {
             tau_z_n: tau[2],
             tau_n_nm: tau[5],
             submerged_fraction: self.last_submerged_fraction,
+            tether_deployed_m: self.tether.as_ref().map(|t| t.deployed_m() as f64),
+            tether_required_m: self.tether.as_ref().map(|t| t.required_m() as f64),
+            tether_strain: self.tether.as_ref().map(|t| t.strain() as f64),
+            tether_state: self.tether.as_ref().map_or("", |t| t.state().name()),
         }
     }
 }

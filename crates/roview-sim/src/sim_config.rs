@@ -3,7 +3,10 @@
 use glam::DVec3;
 use roview_marine::{PilotParameters, VehicleParameters};
 use roview_ocean::{Ocean, SeaPreset};
+use roview_tether::TetherParameters;
 use serde::{Deserialize, Serialize};
+
+use crate::obstacle::ObstacleSpec;
 
 /// The fixed step the paper's physics runs at by default, Hz: 240 Hz keeps
 /// the 0.15 s thruster lag and contact resolution smooth at a cost of
@@ -31,6 +34,19 @@ pub struct SimConfig {
     pub start_heading_rad: f64,
     /// Fixed step rate, Hz.
     pub step_hz: f64,
+    /// The umbilical, if the vehicle is tethered.
+    pub tether: Option<TetherConfig>,
+    /// Structure in the water besides the seabed.
+    pub obstacles: Vec<ObstacleSpec>,
+}
+
+/// The umbilical and where it is made fast topside.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TetherConfig {
+    /// Cable, reel and solver.
+    pub parameters: TetherParameters,
+    /// The topside anchor (the reel), world frame, m.
+    pub anchor_m: DVec3,
 }
 
 impl SimConfig {
@@ -44,6 +60,8 @@ impl SimConfig {
             start_position_m: DVec3::new(0.0, -5.0, 0.0),
             start_heading_rad: 0.0,
             step_hz: DEFAULT_STEP_HZ,
+            tether: None,
+            obstacles: Vec::new(),
         }
     }
 

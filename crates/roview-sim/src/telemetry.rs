@@ -51,11 +51,19 @@ pub struct Telemetry {
     pub tau_n_nm: f64,
     /// Submerged fraction of the frame, 0..1.
     pub submerged_fraction: f64,
+    /// Tether paid out, m (empty without a tether).
+    pub tether_deployed_m: Option<f64>,
+    /// Length needed along the taut route to reach the vehicle, m.
+    pub tether_required_m: Option<f64>,
+    /// Tension at the vehicle over the rated tension, 0..1.
+    pub tether_strain: Option<f64>,
+    /// `slack`, `reach_limit` or `snagged` (empty without a tether).
+    pub tether_state: &'static str,
 }
 
 impl Telemetry {
     /// The CSV header, in column order.
-    pub const COLUMNS: [&'static str; 20] = [
+    pub const COLUMNS: [&'static str; 24] = [
         "t_s",
         "x_m",
         "y_m",
@@ -76,5 +84,9 @@ impl Telemetry {
         "tau_z_n",
         "tau_n_nm",
         "submerged_fraction",
+        "tether_deployed_m",
+        "tether_required_m",
+        "tether_strain",
+        "tether_state",
     ];
 }

@@ -82,6 +82,7 @@ fn hosted_vehicle_matches_rk4_of_the_fossen_ode() {
             .step(&Command {
                 sticks: Sticks::default(),
                 thrust_n: Some(tau_c),
+                ..Default::default()
             })
             .unwrap();
         for _ in 0..sub {

@@ -17,6 +17,7 @@ fn sticks(surge: f64, sway: f64, heave: f64, yaw: f64) -> Command {
             yaw,
         },
         thrust_n: None,
+        ..Default::default()
     }
 }
 
@@ -166,6 +167,7 @@ fn thruster_reaches_63_percent_in_one_time_constant() {
     let cmd = Command {
         sticks: Sticks::default(),
         thrust_n: Some([40.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        ..Default::default()
     };
     let rows = run(&mut sim, cmd, 1.0);
     let at = rows
@@ -179,6 +181,7 @@ fn thruster_reaches_63_percent_in_one_time_constant() {
     let cmd = Command {
         sticks: Sticks::default(),
         thrust_n: Some([500.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        ..Default::default()
     };
     let rows = run(&mut sim, cmd, 2.0);
     assert!((rows.last().unwrap().tau_x_n - 80.0).abs() < 1e-3);
@@ -287,6 +290,7 @@ fn non_finite_state_is_caught_not_written() {
     let bad = Command {
         sticks: Sticks::default(),
         thrust_n: Some([f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        ..Default::default()
     };
     let err = sim.step(&bad).unwrap_err();
     assert!(

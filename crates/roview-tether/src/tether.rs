@@ -103,7 +103,12 @@ pub struct Tether {
     wet: Vec<bool>,
     candidates: Vec<usize>,
     deployed_m: f32,
-    rest_m: f32,
+    /// Rest length of every link but the first, m.
+    link_m: f32,
+    /// Rest length of the first link, at the reel, in (0, link_m·1.02]:
+    /// paying out lengthens it until a node is born, reeling in shortens
+    /// it until one is taken up, so the cable never jerks.
+    first_link_m: f32,
     tension_n: f32,
     reach_force_n: f32,
     route: Vec<Vec3>,
@@ -130,10 +135,36 @@ impl Tether {
             ));
         }
         let deployed = params.deployed_m.max(straight);
-        let n = segments_for(&params, deployed);
-        let pos: Vec<Vec3> = (0..=n)
-            .map(|i| anchor.lerp(vehicle, i as f32 / n as f32))
-            .collect();
+        let (n, link, first) = layout(&params, deployed);
+        // Flaked along the chord with every link at its rest length, so the
+        // first substeps need not unfold the cable: the first link runs
+        // along the chord, the others advance an equal share of the rest
+        // and step sideways, the side steps summing to zero (alternating
+        // ±, with three at 120° first when their count is odd).
+        let chord = vehicle - anchor;
+        let dir = chord.try_normalize().unwrap_or(Vec3::NEG_Y);
+        let p1 = anchor + dir * first.min(chord.length());
+        let along = (vehicle - p1) / (n - 1) as f32;
+        let s1 = dir.cross(Vec3::Y).try_normalize().unwrap_or(Vec3::X);
+        let s2 = dir.cross(s1).try_normalize().unwrap_or(Vec3::Z);
+        let step = (link * link - along.length_squared()).max(0.0).sqrt();
+        let zigzag = n - 1;
+        let mut pos = Vec::with_capacity(n + 1);
+        pos.push(anchor);
+        let mut p = p1;
+        pos.push(p);
+        for k in 0..zigzag {
+            let side = if zigzag % 2 == 1 && k < 3 {
+                let angle = std::f32::consts::TAU * k as f32 / 3.0;
+                s1 * angle.cos() + s2 * angle.sin()
+            } else {
+                let j = if zigzag % 2 == 1 { k - 3 } else { k };
+                if j % 2 == 0 { s1 } else { -s1 }
+            };
+            p += along + side * step;
+            pos.push(p);
+        }
+        pos[n] = vehicle;
         let mut tether = Self {
             prev: pos.clone(),
             vel: vec![Vec3::ZERO; pos.len()],
@@ -142,7 +173,8 @@ impl Tether {
             candidates: Vec::new(),
             pos,
             deployed_m: deployed,
-            rest_m: deployed / n as f32,
+            link_m: link,
+            first_link_m: first,
             tension_n: 0.0,
             reach_force_n: 0.0,
             route: vec![anchor, vehicle],
@@ -253,8 +285,8 @@ impl Tether {
         vehicle_mass_kg: f32,
         dt_s: f32,
     ) -> Vec3 {
-        self.reach_force_n = 0.0;
         if !self.is_taut() {
+            self.filter_reach_force(0.0, dt_s);
             return velocity;
         }
         let from = self.route[self.route.len() - 2];
@@ -268,22 +300,42 @@ impl Tether {
         if excess > 0.0 {
             v -= out * (excess / dt_s).min(1.0);
         }
-        self.reach_force_n = vehicle_mass_kg * (velocity - v).dot(out).max(0.0) / dt_s;
+        let force = vehicle_mass_kg * (velocity - v).dot(out).max(0.0) / dt_s;
+        self.filter_reach_force(force, dt_s);
         v
     }
 
+    /// The hard limit stops the vehicle within one step, so its force is an
+    /// impulse; the strain reads it through a 0.2 s low-pass, the time a
+    /// real tether's stretch spreads a snatch over.
+    fn filter_reach_force(&mut self, force_n: f32, dt_s: f32) {
+        const TIME_CONSTANT_S: f32 = 0.2;
+        let alpha = 1.0 - (-dt_s / TIME_CONSTANT_S).exp();
+        self.reach_force_n += alpha * (force_n - self.reach_force_n);
+    }
+
+    /// Follows a change of the paid-out length at the reel end: the first
+    /// link takes it up, a node is born when it passes a full link and
+    /// taken in when it falls under 2% of one.
     fn resize(&mut self) {
-        let target = segments_for(&self.params, self.deployed_m);
-        while self.pos.len() - 1 < target {
-            let mid = self.pos[0].lerp(self.pos[1], 0.5);
-            let v = self.vel[1];
-            self.pos.insert(1, mid);
-            self.prev.insert(1, mid);
-            self.vel.insert(1, v);
+        let link = self
+            .params
+            .segment_length_m
+            .max(self.deployed_m / self.params.max_segments as f32);
+        self.link_m = link;
+        let mut first = self.deployed_m - (self.pos.len() - 2) as f32 * link;
+        while first > 1.02 * link {
+            first -= link;
+            let d = self.pos[1] - self.pos[0];
+            let at = self.pos[0] + d * (first / d.length().max(1e-6)).min(1.0);
+            self.pos.insert(1, at);
+            self.prev.insert(1, at);
+            self.vel.insert(1, Vec3::ZERO);
             self.water.insert(1, self.water[1]);
             self.wet.insert(1, self.wet[1]);
         }
-        while self.pos.len() - 1 > target {
+        while first < 0.02 * link && self.pos.len() > 3 {
+            first += link;
             for list in [
                 &mut self.pos,
                 &mut self.prev,
@@ -294,7 +346,7 @@ impl Tether {
             }
             self.wet.remove(1);
         }
-        self.rest_m = self.deployed_m / (self.pos.len() - 1) as f32;
+        self.first_link_m = first.max(1e-3);
     }
 
     /// Advances the cable by one fixed step: reel, then `substeps` XPBD
@@ -319,18 +371,21 @@ impl Tether {
         let h = dt_s / n_sub as f32;
         let radius = 0.5 * p.diameter_m;
         let area = p.area_m2();
-        let node_mass = (p.linear_density_kgpm + RHO_KGPM3 * area) * self.rest_m;
+        let link = self.link_m;
+        let node_mass = (p.linear_density_kgpm + RHO_KGPM3 * area) * link;
         let inv_mass = 1.0 / node_mass;
-        let wet_weight = (p.linear_density_kgpm - RHO_KGPM3 * area) * G_MPS2 * self.rest_m;
-        let dry_weight = p.linear_density_kgpm * G_MPS2 * self.rest_m;
-        let kn = 0.5 * RHO_KGPM3 * p.normal_drag_coefficient * p.diameter_m * self.rest_m;
+        let wet_weight = (p.linear_density_kgpm - RHO_KGPM3 * area) * G_MPS2 * link;
+        let dry_weight = p.linear_density_kgpm * G_MPS2 * link;
+        let kn = 0.5 * RHO_KGPM3 * p.normal_drag_coefficient * p.diameter_m * link;
         let kt = 0.5
             * RHO_KGPM3
             * p.tangential_drag_coefficient
             * std::f32::consts::PI
             * p.diameter_m
-            * self.rest_m;
-        let alpha_tilde = self.rest_m / p.axial_stiffness_n / (h * h);
+            * link;
+        // XPBD compliance α = rest / EA per link, α̃ = α / h².
+        let alpha_tilde = link / p.axial_stiffness_n / (h * h);
+        let alpha_tilde_first = self.first_link_m / p.axial_stiffness_n / (h * h);
         let damping = p.internal_damping;
         let end_from = self.pos[last];
         let mut tension_sum = 0.0;
@@ -377,11 +432,16 @@ impl Tether {
                 );
                 let d = self.pos[j + 1] - self.pos[j];
                 let len = d.length();
-                let c = len - self.rest_m;
+                let (rest, alpha) = if j == 0 {
+                    (self.first_link_m, alpha_tilde_first)
+                } else {
+                    (link, alpha_tilde)
+                };
+                let c = len - rest;
                 if len < 1e-9 {
                     continue;
                 }
-                let dl = -c / (wa + wb + alpha_tilde);
+                let dl = -c / (wa + wb + alpha);
                 let n = d / len;
                 self.pos[j] -= n * (wa * dl);
                 self.pos[j + 1] += n * (wb * dl);
@@ -548,9 +608,14 @@ impl Tether {
         let f = self.params.snag_detour_fraction;
         let snagged =
             wrapped && (detour > f || (self.state == TetherState::Snagged && detour > 0.5 * f));
+        // A reach limit holds until the reel has paid half a metre (or 2%)
+        // of slack past the pull, as a reel hand would, so auto-pay runs at
+        // the reel's rate instead of stuttering step by step.
+        let keep_paying = self.state == TetherState::ReachLimit
+            && self.required_m >= self.deployed_m - (0.02 * self.deployed_m).max(0.5);
         self.state = if snagged {
             TetherState::Snagged
-        } else if self.is_taut() {
+        } else if self.is_taut() || keep_paying {
             TetherState::ReachLimit
         } else {
             TetherState::Slack
@@ -597,6 +662,18 @@ impl Tether {
     }
 }
 
-fn segments_for(params: &TetherParameters, length_m: f32) -> usize {
-    ((length_m / params.segment_length_m).ceil() as usize).clamp(2, params.max_segments)
+/// Links, link length and first-link length for a paid-out length: links
+/// of the parameter's length (longer only past `max_segments`), the
+/// remainder in the first.
+fn layout(params: &TetherParameters, length_m: f32) -> (usize, f32, f32) {
+    let link = params
+        .segment_length_m
+        .max(length_m / params.max_segments as f32);
+    let mut n = ((length_m / link).ceil() as usize).max(2);
+    let mut first = length_m - (n - 1) as f32 * link;
+    if first < 0.02 * link && n > 2 {
+        n -= 1;
+        first += link;
+    }
+    (n, link, first.max(1e-3))
 }
