@@ -248,3 +248,152 @@ fn no_arguments_prints_the_help() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("headless") && out.contains("replay"), "{out}");
 }
+
+const TETHERED: &str = r#"
+duration_s = 8.0
+[start]
+position_m = [0.0, -6.0, 0.0]
+[ocean]
+preset = "calm"
+current_kn = 0.4
+current_toward_deg = 90.0
+[tether]
+deployed_m = 12.0
+capacity_m = 14.0
+[[obstacle]]
+kind = "pile"
+position_m = [1.5, -20.0, -4.0]
+radius_m = 0.3
+height_m = 19.0
+[[obstacle]]
+kind = "plate"
+center_m = [-3.0, -6.0, -3.0]
+size_m = [2.0, 3.0, 0.005]
+heading_deg = 0.0
+[[input]]
+t_s = 0.0
+surge = 1.0
+reel = "pay_out"
+"#;
+
+#[test]
+fn a_tethered_scenario_reports_the_umbilical_and_replays_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = scenario(dir.path(), "tethered.toml", TETHERED);
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let o = headless(&file, &a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = roview(&[
+        "replay",
+        "--log",
+        a.join("inputs.log").to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(a.join("telemetry.csv")).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read_to_string(b.join("telemetry.csv")).unwrap(),
+        "replay differs"
+    );
+
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let (deployed, required, strain, state) = (
+        col("tether_deployed_m"),
+        col("tether_required_m"),
+        col("tether_strain"),
+        col("tether_state"),
+    );
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let first: f64 = rows[0][deployed].parse().unwrap();
+    let last: f64 = rows.last().unwrap()[deployed].parse().unwrap();
+    assert!(
+        (first - 12.0).abs() < 0.01 && (last - 14.0).abs() < 1e-3,
+        "paid out {first} → {last}"
+    );
+    assert!(
+        rows.iter()
+            .all(|r| ["slack", "reach_limit", "snagged"].contains(&r[state]))
+    );
+    assert!(
+        rows.iter()
+            .all(|r| r[required].parse::<f64>().unwrap() > 0.0 && r[strain].parse::<f64>().is_ok())
+    );
+
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("results.json")).unwrap()).unwrap();
+    assert_eq!(
+        results["tether_anchor_m"],
+        serde_json::json!([0.0, 0.0, 0.0])
+    );
+    assert!(results["tether_max_strain"].as_f64().unwrap() > 0.0);
+    assert!(results["tether_snagged_s"].as_f64().unwrap() >= 0.0);
+}
+
+#[test]
+fn bad_tether_and_obstacle_sections_name_their_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "reel.toml",
+            "duration_s = 5\n[[input]]\nt_s = 0\nreel = \"unspool\"\n",
+            ":4:",
+            "input[0].reel",
+        ),
+        (
+            "deployed.toml",
+            "duration_s = 5\n[tether]\ndeployed_m = 120.0\n",
+            ":3:",
+            "tether.deployed_m",
+        ),
+        (
+            "anchor.toml",
+            "duration_s = 5\n[tether]\ncapacity_m = 10\nanchor_m = [50.0, 0.0, 0.0]\n",
+            ":4:",
+            "tether.anchor_m",
+        ),
+        (
+            "kind.toml",
+            "duration_s = 5\n[[obstacle]]\nkind = \"wreck\"\n",
+            ":3:",
+            "obstacle[0].kind",
+        ),
+        (
+            "field.toml",
+            "duration_s = 5\n[[obstacle]]\nkind = \"pile\"\nposition_m = [5, -20, 0]\nradius_m = 1\nheight_m = 5\nsize_m = [1, 1, 1]\n",
+            ":7:",
+            "obstacle[0].size_m",
+        ),
+        (
+            "inside.toml",
+            "duration_s = 5\n[[obstacle]]\nkind = \"pile\"\nposition_m = [0, -20, 0]\nradius_m = 1\nheight_m = 19\n",
+            ":3:",
+            "obstacle[0].kind",
+        ),
+    ];
+    for (name, text, line, field) in cases {
+        let file = scenario(dir.path(), name, text);
+        let o = headless(&file, &dir.path().join("out"));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("{name}{line}")),
+            "{name}: no file:line in {err}"
+        );
+        assert!(
+            err.contains(&format!("`{field}`")),
+            "{name}: no field {field} in {err}"
+        );
+    }
+}
