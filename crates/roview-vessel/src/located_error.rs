@@ -1,0 +1,148 @@
+//! Errors in TOML files that name the file, line, column and field, and
+//! the helper that finds them from a byte offset. Scenario and vessel files
+//! share it.
+
+/// A bad value in a file, located in its source.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: field `{field}`: {message}")]
+pub struct LocatedError {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line (0 when the file could not be read).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// Dotted path of the field, e.g. `component[2].position`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl LocatedError {
+    /// A file that could not be read at all.
+    pub fn unreadable(file: &str, e: &std::io::Error) -> Self {
+        Self {
+            file: file.to_string(),
+            line: 0,
+            column: 0,
+            field: String::new(),
+            message: format!("cannot read the file: {e}"),
+        }
+    }
+}
+
+/// A TOML text and its name, to locate byte offsets in.
+pub struct TomlSource<'a> {
+    /// The file as the user named it.
+    pub file: &'a str,
+    /// Its text.
+    pub text: &'a str,
+}
+
+impl TomlSource<'_> {
+    /// An error at a byte offset; `field` defaults to the key there.
+    pub fn error_at(
+        &self,
+        offset: usize,
+        field: Option<&str>,
+        message: impl Into<String>,
+    ) -> LocatedError {
+        let offset = offset.min(self.text.len());
+        let before = &self.text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        LocatedError {
+            file: self.file.to_string(),
+            line,
+            column,
+            field: field.map_or_else(|| self.field_path_at(offset), str::to_string),
+            message: message.into(),
+        }
+    }
+
+    /// An error at a spanned value.
+    pub fn error<T>(&self, value: &toml::Spanned<T>, message: impl Into<String>) -> LocatedError {
+        self.error_at(value.span().start, None, message)
+    }
+
+    /// The error of a failed `toml::from_str`, with the field it names.
+    pub fn parse_error(&self, e: &toml::de::Error) -> LocatedError {
+        let offset = e.span().map_or(0, |s| s.start);
+        let message = e.message().trim().to_string();
+        let field = ["unknown field `", "missing field `", "duplicate key `"]
+            .iter()
+            .find_map(|p| message.split(p).nth(1))
+            .and_then(|rest| rest.split('`').next())
+            .map(|name| {
+                let path = self.field_path_at(offset);
+                match path.rsplit_once('.') {
+                    _ if path.is_empty() || path == name => name.to_string(),
+                    Some((table, _)) => format!("{table}.{name}"),
+                    None if message.starts_with("missing") => name.to_string(),
+                    None => format!("{path}.{name}"),
+                }
+            });
+        self.error_at(offset, field.as_deref(), message)
+    }
+
+    /// The dotted path of the key on the line holding `offset`, inside the
+    /// table header above it (`input[1].surge`, `ocean.preset`).
+    pub fn field_path_at(&self, offset: usize) -> String {
+        let mut table = String::new();
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        let mut line_start = 0;
+        let mut key = String::new();
+        for line in self.text.split_inclusive('\n') {
+            let trimmed = line.trim();
+            if let Some(name) = trimmed
+                .strip_prefix("[[")
+                .and_then(|s| s.split("]]").next())
+            {
+                let name = name.trim().to_string();
+                let n = match counts.iter_mut().find(|(k, _)| *k == name) {
+                    Some((_, n)) => {
+                        *n += 1;
+                        *n - 1
+                    }
+                    None => {
+                        counts.push((name.clone(), 1));
+                        0
+                    }
+                };
+                table = format!("{name}[{n}]");
+                key.clear();
+            } else if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.split(']').next()) {
+                table = name.trim().to_string();
+                key.clear();
+            } else if let Some((k, _)) = trimmed.split_once('=') {
+                key = k.trim().trim_matches('"').to_string();
+            }
+            let line_end = line_start + line.len();
+            if offset < line_end {
+                break;
+            }
+            line_start = line_end;
+        }
+        match (table.is_empty(), key.is_empty()) {
+            (true, _) => key,
+            (false, true) => table,
+            (false, false) => format!("{table}.{key}"),
+        }
+    }
+}
+
+/// A finite value in `lo..=hi`, or an error naming it.
+pub fn finite_in(
+    src: &TomlSource,
+    value: &toml::Spanned<f64>,
+    lo: f64,
+    hi: f64,
+    what: &str,
+) -> Result<f64, LocatedError> {
+    let v = *value.get_ref();
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(src.error(value, format!("{what} must be in {lo}..={hi}, got {v}")))
+    }
+}
