@@ -6,6 +6,7 @@
 //! subcommand is given; until then that prints this help.
 
 mod headless;
+mod vessels_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,6 +38,26 @@ enum Commands {
     },
     /// Re-run a command log (a run's inputs.log) and write the same outputs
     /// again; the telemetry is identical bit for bit on the same build.
+    /// List the installed vessels (assets/vessels, or $ROVIEW_ASSETS/vessels)
+    /// with their component counts; check a new vessel file; export a
+    /// vessel to glTF for any 3D viewer.
+    Vessels {
+        /// Print JSON for scripts: name, dimensions, block coefficient and
+        /// the components with category and position.
+        #[arg(long)]
+        json: bool,
+        /// Validate a vessel description file (exit 2 naming file, line and
+        /// field when it is wrong).
+        #[arg(long, value_name = "FILE", conflicts_with = "export")]
+        check: Option<PathBuf>,
+        /// Export the named vessel as binary glTF (.glb): y up, design
+        /// waterline at y = 0, the hull as its own closed mesh.
+        #[arg(long, value_name = "NAME")]
+        export: Option<String>,
+        /// Where to write the export (default NAME.glb).
+        #[arg(long, value_name = "F.glb", requires = "export")]
+        out: Option<PathBuf>,
+    },
     Replay {
         /// The command log to replay.
         #[arg(long, value_name = "FILE")]
@@ -61,6 +82,26 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Commands::Headless { scenario, out }) => headless::run_scenario(&scenario, &out),
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
+        Some(Commands::Vessels {
+            json,
+            check,
+            export,
+            out,
+        }) => {
+            let args = vessels_cmd::VesselsArgs {
+                json,
+                check,
+                export,
+                out,
+            };
+            match vessels_cmd::run(&args) {
+                Ok(()) => Ok(()),
+                Err(e) => {
+                    tracing::error!("{e}");
+                    return ExitCode::from(e.exit_code());
+                }
+            }
+        }
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

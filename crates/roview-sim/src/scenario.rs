@@ -30,25 +30,17 @@ use toml::Spanned;
 
 use roview_tether::{Reel, TetherParameters};
 
+use roview_vessel::{
+    Harbour, LocatedError, TomlSource, VesselDescription, VesselLibrary, finite_in,
+};
+
 use crate::command::Command;
 use crate::obstacle::ObstacleSpec;
 use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 
-/// A scenario file that cannot be used, located in its source.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: field `{field}`: {message}")]
-pub struct ScenarioError {
-    /// The file as the user named it.
-    pub file: String,
-    /// 1-based line (0 when the file could not be read).
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// Dotted path of the field, e.g. `input[2].surge`.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
+/// A scenario file that cannot be used, located in its source (file,
+/// line, column, field).
+pub type ScenarioError = LocatedError;
 
 /// Where the vehicle starts.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -117,6 +109,8 @@ pub struct Scenario {
     pub tether: Option<TetherSettings>,
     /// Structure for tether drills.
     pub obstacles: Vec<ObstacleSpec>,
+    /// The vessel moored in the harbour, if the scenario names one.
+    pub vessel: Option<VesselDescription>,
 }
 
 // --- the file as written -------------------------------------------------
@@ -132,6 +126,7 @@ struct RawScenario {
     vehicle: Option<RawVehicle>,
     scene: Option<RawScene>,
     tether: Option<RawTether>,
+    vessel: Option<Spanned<String>>,
     #[serde(default)]
     input: Vec<RawInput>,
     #[serde(default)]
@@ -200,132 +195,30 @@ struct RawInput {
     reel: Option<Spanned<String>>,
 }
 
-/// Locates byte offsets of a source in lines, columns and field paths.
-struct Source<'a> {
-    file: &'a str,
-    text: &'a str,
-}
-
-impl Source<'_> {
-    fn error_at(
-        &self,
-        offset: usize,
-        field: Option<&str>,
-        message: impl Into<String>,
-    ) -> ScenarioError {
-        let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        ScenarioError {
-            file: self.file.to_string(),
-            line,
-            column,
-            field: field.map_or_else(|| self.field_path_at(offset), str::to_string),
-            message: message.into(),
-        }
-    }
-
-    fn error<T>(&self, value: &Spanned<T>, message: impl Into<String>) -> ScenarioError {
-        self.error_at(value.span().start, None, message)
-    }
-
-    /// The dotted path of the key on the line holding `offset`, inside the
-    /// table header above it (`input[1].surge`, `ocean.preset`).
-    fn field_path_at(&self, offset: usize) -> String {
-        let mut table = String::new();
-        let mut counts: Vec<(String, usize)> = Vec::new();
-        let mut line_start = 0;
-        let mut key = String::new();
-        for line in self.text.split_inclusive('\n') {
-            let trimmed = line.trim();
-            if let Some(name) = trimmed
-                .strip_prefix("[[")
-                .and_then(|s| s.split("]]").next())
-            {
-                let name = name.trim().to_string();
-                let n = match counts.iter_mut().find(|(k, _)| *k == name) {
-                    Some((_, n)) => {
-                        *n += 1;
-                        *n - 1
-                    }
-                    None => {
-                        counts.push((name.clone(), 1));
-                        0
-                    }
-                };
-                table = format!("{name}[{n}]");
-                key.clear();
-            } else if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.split(']').next()) {
-                table = name.trim().to_string();
-                key.clear();
-            } else if let Some((k, _)) = trimmed.split_once('=') {
-                key = k.trim().trim_matches('"').to_string();
-            }
-            let line_end = line_start + line.len();
-            if offset < line_end {
-                break;
-            }
-            line_start = line_end;
-        }
-        match (table.is_empty(), key.is_empty()) {
-            (true, _) => key,
-            (false, true) => table,
-            (false, false) => format!("{table}.{key}"),
-        }
-    }
-}
-
-fn finite_in(
-    src: &Source,
-    value: &Spanned<f64>,
-    lo: f64,
-    hi: f64,
-    what: &str,
-) -> Result<f64, ScenarioError> {
-    let v = *value.get_ref();
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(src.error(value, format!("{what} must be in {lo}..={hi}, got {v}")))
-    }
-}
-
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            file: name.clone(),
-            line: 0,
-            column: 0,
-            field: String::new(),
-            message: format!("cannot read the file: {e}"),
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| LocatedError::unreadable(&name, &e))?;
         Self::parse(&text, &name)
     }
 
-    /// Parses and validates scenario text; `file` names it in errors.
+    /// Parses and validates scenario text; `file` names it in errors. A
+    /// named vessel is looked up in the installed vessels
+    /// ([`VesselLibrary::discover`]).
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let src = Source { file, text };
-        let raw: RawScenario = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map_or(0, |s| s.start);
-            let message = e.message().trim().to_string();
-            let field = ["unknown field `", "missing field `", "duplicate key `"]
-                .iter()
-                .find_map(|p| message.split(p).nth(1))
-                .and_then(|rest| rest.split('`').next())
-                .map(|name| {
-                    let path = src.field_path_at(offset);
-                    match path.rsplit_once('.') {
-                        _ if path.is_empty() || path == name => name.to_string(),
-                        Some((table, _)) => format!("{table}.{name}"),
-                        None if message.starts_with("missing") => name.to_string(),
-                        None => format!("{path}.{name}"),
-                    }
-                });
-            src.error_at(offset, field.as_deref(), message)
-        })?;
+        Self::parse_with(text, file, None)
+    }
+
+    /// As [`Scenario::parse`], looking vessels up in `library`.
+    pub fn parse_with(
+        text: &str,
+        file: &str,
+        library: Option<&VesselLibrary>,
+    ) -> Result<Self, ScenarioError> {
+        let src = TomlSource { file, text };
+        let raw: RawScenario = toml::from_str(text).map_err(|e| src.parse_error(&e))?;
 
         let d = *raw.duration_s.get_ref();
         if !(d.is_finite() && d > 0.0 && d <= 86_400.0) {
@@ -350,10 +243,52 @@ impl Scenario {
             Some(v) => finite_in(&src, v, 1.0, 1000.0, "seabed_depth_m")?,
         };
 
+        let harbour = match &raw.vessel {
+            None => None,
+            Some(name) => {
+                if let Some(d) = raw.scene.as_ref().and_then(|s| s.seabed_depth_m.as_ref()) {
+                    return Err(src.error(d, "seabed_depth_m does not apply with a vessel: the harbour has its own seabed"));
+                }
+                let discovered;
+                let library = match library {
+                    Some(l) => l,
+                    None => {
+                        discovered = VesselLibrary::discover();
+                        &discovered
+                    }
+                };
+                let vessel = match library.build(name.get_ref()) {
+                    None => {
+                        return Err(src.error(
+                            name,
+                            format!(
+                                "unknown vessel {:?}; installed: {}",
+                                name.get_ref(),
+                                library.names().join(", ")
+                            ),
+                        ));
+                    }
+                    Some(Err(e)) => {
+                        return Err(src.error(name, format!("the vessel file is invalid: {e}")));
+                    }
+                    Some(Ok(v)) => v,
+                };
+                Some(Harbour::new(vessel))
+            }
+        };
+        let seabed_depth_m = match &harbour {
+            Some(h) => h.berth_depth_m as f64,
+            None => seabed_depth_m,
+        };
+
         let mut start = StartPose {
             position_m: [0.0, -5.0, 0.0],
             heading_deg: 0.0,
         };
+        if let Some(h) = &harbour {
+            start.position_m = h.deployment_point_m.as_dvec3().to_array();
+            start.heading_deg = h.deployment_heading_deg;
+        }
         if let Some(s) = &raw.start {
             if let Some(p) = &s.position_m {
                 let v = *p.get_ref();
@@ -499,7 +434,10 @@ impl Scenario {
                     )?,
                 };
                 let anchor_m = match &t.anchor_m {
-                    None => [start.position_m[0], 0.0, start.position_m[2]],
+                    None => match &harbour {
+                        Some(h) => h.tether_anchor_m.as_dvec3().to_array(),
+                        None => [start.position_m[0], 0.0, start.position_m[2]],
+                    },
                     Some(a) => {
                         let v = *a.get_ref();
                         if v.iter().any(|x| !x.is_finite()) || v[1] <= -seabed_depth_m {
@@ -536,6 +474,24 @@ impl Scenario {
             }
             obstacles.push(spec);
         }
+        if let Some(h) = &harbour {
+            let inside = h
+                .colliders()
+                .iter()
+                .find(|(_, pose, shape)| shape.contains_point(pose, start_point.as_vec3()));
+            if let Some((part, _, _)) = inside {
+                let at = raw
+                    .start
+                    .as_ref()
+                    .and_then(|s| s.position_m.as_ref())
+                    .map_or(0, |p| p.span().start);
+                return Err(src.error_at(
+                    at,
+                    Some("start.position_m"),
+                    format!("the start lies inside the harbour's {part:?}"),
+                ));
+            }
+        }
 
         Ok(Self {
             duration_s,
@@ -548,6 +504,7 @@ impl Scenario {
             inputs,
             tether,
             obstacles,
+            vessel: harbour.map(|h| h.vessel.description),
         })
     }
 
@@ -598,13 +555,14 @@ impl Scenario {
                 anchor_m: DVec3::from_array(t.anchor_m),
             }),
             obstacles: self.obstacles.clone(),
+            vessel: self.vessel.clone(),
         }
     }
 }
 
 /// One `[[obstacle]]`: the fields its kind needs, and no others.
 fn parse_obstacle(
-    src: &Source,
+    src: &TomlSource,
     o: &RawObstacle,
     seabed_depth_m: f64,
 ) -> Result<ObstacleSpec, ScenarioError> {

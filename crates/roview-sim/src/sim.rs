@@ -9,6 +9,7 @@ use roview_ocean::frames::{
     euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation,
 };
 use roview_tether::{Obstacles, Tether, Water};
+use roview_vessel::{Harbour, Vessel};
 
 use crate::command::Command;
 use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
@@ -73,6 +74,7 @@ pub struct Sim {
     last_submerged_fraction: f64,
     tether: Option<Tether>,
     obstacles: Obstacles,
+    harbour: Option<Harbour>,
     tether_load_world_n: DVec3,
 }
 
@@ -116,21 +118,35 @@ impl Sim {
             .friction(0.3);
         let (vehicle, _) = world.insert(body, collider);
 
-        // The seabed and the scenario's structure: each shape is a rapier
-        // collider for the vehicle and a tether obstacle for the cable.
-        let seabed_half_thickness = 1.0;
-        let mut shapes = vec![(
-            Pose::from_translation(Vec3::new(
-                0.0,
-                (-config.seabed_depth_m - seabed_half_thickness) as f32,
-                0.0,
+        // The seabed (or the harbour round a vessel) and the scenario's
+        // structure: each shape is a rapier collider for the vehicle and a
+        // tether obstacle for the cable.
+        let harbour = match &config.vessel {
+            None => None,
+            Some(d) => Some(Harbour::new(
+                Vessel::build(d.clone()).map_err(|e| SimError::InvalidConfig(e.to_string()))?,
             )),
-            SharedShape::cuboid(
-                SEABED_HALF_EXTENT_M as Real,
-                seabed_half_thickness as Real,
-                SEABED_HALF_EXTENT_M as Real,
-            ),
-        )];
+        };
+        let seabed_half_thickness = 1.0;
+        let mut shapes = match &harbour {
+            Some(h) => h
+                .colliders()
+                .iter()
+                .map(|(_, pose, shape)| (*pose, shape.clone()))
+                .collect(),
+            None => vec![(
+                Pose::from_translation(Vec3::new(
+                    0.0,
+                    (-config.seabed_depth_m - seabed_half_thickness) as f32,
+                    0.0,
+                )),
+                SharedShape::cuboid(
+                    SEABED_HALF_EXTENT_M as Real,
+                    seabed_half_thickness as Real,
+                    SEABED_HALF_EXTENT_M as Real,
+                ),
+            )],
+        };
         shapes.extend(config.obstacles.iter().map(|o| o.shape()));
         let mut obstacles = Obstacles::new();
         let ground = world.insert_body(RigidBodyBuilder::fixed());
@@ -171,6 +187,7 @@ impl Sim {
             last_submerged_fraction: 0.0,
             tether,
             obstacles,
+            harbour,
             tether_load_world_n: DVec3::ZERO,
         };
         sim.last_submerged_fraction = sim.submerged_fraction(&sim.vehicle_state());
@@ -195,6 +212,11 @@ impl Sim {
     /// Simulation time, s (steps × dt: no clock).
     pub fn time_s(&self) -> f64 {
         self.step_index as f64 * self.dt_s
+    }
+
+    /// The harbour and its vessel, if the scenario has one.
+    pub fn harbour(&self) -> Option<&Harbour> {
+        self.harbour.as_ref()
     }
 
     /// The umbilical, if the vehicle is tethered.

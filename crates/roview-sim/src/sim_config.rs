@@ -4,6 +4,7 @@ use glam::DVec3;
 use roview_marine::{PilotParameters, VehicleParameters};
 use roview_ocean::{Ocean, SeaPreset};
 use roview_tether::TetherParameters;
+use roview_vessel::VesselDescription;
 use serde::{Deserialize, Serialize};
 
 use crate::obstacle::ObstacleSpec;
@@ -38,6 +39,9 @@ pub struct SimConfig {
     pub tether: Option<TetherConfig>,
     /// Structure in the water besides the seabed.
     pub obstacles: Vec<ObstacleSpec>,
+    /// The vessel moored in the harbour; `None` is open water over a flat
+    /// seabed.
+    pub vessel: Option<VesselDescription>,
 }
 
 /// The umbilical and where it is made fast topside.
@@ -62,6 +66,7 @@ impl SimConfig {
             step_hz: DEFAULT_STEP_HZ,
             tether: None,
             obstacles: Vec::new(),
+            vessel: None,
         }
     }
 

@@ -43,7 +43,7 @@ fn side_sign(side: Side, k: usize) -> f32 {
         Side::Port => -1.0,
         Side::Starboard | Side::Center => 1.0,
         Side::Both => {
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 -1.0
             } else {
                 1.0

@@ -68,7 +68,7 @@ pub fn to_glb(vessel: &Vessel) -> Result<Vec<u8>, String> {
 }
 
 fn align(bin: &mut Vec<u8>) {
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
 }

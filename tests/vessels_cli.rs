@@ -1,0 +1,131 @@
+//! `roview vessels` as an instructor uses it: the list with component
+//! counts, JSON for scripts, `--check` on a new file (exit 2 naming file,
+//! line and field), and a glTF export any viewer reads; and a scenario
+//! naming a vessel dives in its harbour.
+
+use std::process::{Command, Output};
+
+fn roview(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("roview runs")
+}
+
+#[test]
+fn the_list_and_json_show_every_vessel() {
+    let o = roview(&["vessels"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in ["harbour-tug", "supply-vessel", "patrol-boat"] {
+        assert!(text.contains(name), "{name} missing from {text}");
+    }
+    let o = roview(&["vessels", "--json"]);
+    let list: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let list = list.as_array().unwrap();
+    assert!(list.len() >= 3);
+    for v in list {
+        for key in ["name", "length_m", "beam_m", "draft_m", "block_coefficient"] {
+            assert!(!v[key].is_null(), "{key} missing");
+        }
+        let comps = v["components"].as_array().unwrap();
+        assert!((10..=25).contains(&comps.len()));
+        assert!(
+            comps.iter().all(
+                |c| c["category"].is_string() && c["position_m"].as_array().unwrap().len() == 3
+            )
+        );
+    }
+    let osv = list.iter().find(|v| v["name"] == "supply-vessel").unwrap();
+    assert_eq!(osv["block_coefficient"], serde_json::json!(0.68));
+}
+
+#[test]
+fn check_accepts_a_good_file_and_locates_a_bad_one() {
+    let o = roview(&["vessels", "--check", "assets/vessels/harbour-tug.toml"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string("assets/vessels/harbour-tug.toml").unwrap();
+    let bad = good.replace("category = \"sensor\"", "category = \"radar\"");
+    let path = dir.path().join("bad-tug.toml");
+    std::fs::write(&path, &bad).unwrap();
+    let o = roview(&["vessels", "--check", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let line = bad.lines().position(|l| l.contains("radar")).unwrap() + 1;
+    assert!(err.contains(&format!("bad-tug.toml:{line}:")), "{err}");
+    assert!(err.contains("`component[6].category`"), "{err}");
+}
+
+#[test]
+fn export_writes_a_glb_that_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tug.glb");
+    let o = roview(&[
+        "vessels",
+        "--export",
+        "harbour-tug",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[..4], b"glTF");
+    let o = roview(&["vessels", "--export", "no-such-ship"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn a_scenario_with_a_vessel_starts_at_the_quay_and_hits_the_hull() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("dive.toml");
+    // From the deployment point astern, full ahead along the hull for 25 s:
+    // the vehicle must not pass through the tug.
+    std::fs::write(&scenario, "duration_s = 25.0\nvessel = \"harbour-tug\"\n[[input]]\nt_s = 0.0\nsurge = 1.0\nsway = 0.6\nheave = -0.3\n").unwrap();
+    let out = dir.path().join("out");
+    let o = roview(&[
+        "headless",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("telemetry.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(5).map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let first = &rows[0];
+    assert!(
+        (first[1] + 23.0).abs() < 0.1 && first[4] < 2.0,
+        "starts at the deployment point: {first:?}"
+    );
+    // Half-breadth of a 10 m beam: the vehicle's origin never gets inside it.
+    for r in &rows {
+        let (x, y, z) = (r[1], r[2], r[3]);
+        let inside_box = x.abs() < 14.0 && y > -3.0 && y < 0.0 && z.abs() < 3.5;
+        assert!(
+            !inside_box,
+            "passed into the hull at {x:.2}, {y:.2}, {z:.2}"
+        );
+    }
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "duration_s = 5\nvessel = \"harbour-tug\"\n[start]\nposition_m = [0.0, -1.0, 0.0]\n",
+    )
+    .unwrap();
+    let o = roview(&[
+        "headless",
+        "--scenario",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.toml:4:"));
+}
