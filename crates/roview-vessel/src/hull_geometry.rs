@@ -147,6 +147,11 @@ impl HullGeometry {
         hb.max(STEM_FRACTION * 0.5 * f.beam_m)
     }
 
+    /// Station positions x, aft to fore.
+    pub fn stations_x(&self) -> Vec<f32> {
+        self.stations()
+    }
+
     /// Station positions x, cosine-clustered toward the ends.
     fn stations(&self) -> Vec<f32> {
         (0..=STATIONS)

@@ -85,6 +85,7 @@ impl Vessel {
         if description.hull.bilge_keels {
             parts.extend(bilge_keels(&geometry));
         }
+        parts.extend(name_boards(&geometry, &description));
         for (index, spec) in description.components.iter().enumerate() {
             for Instance {
                 name,
@@ -231,4 +232,55 @@ fn bilge_keels(hull: &HullGeometry) -> Vec<Part> {
         }
     })
     .collect()
+}
+
+/// The hull's name and IMO number: painted panels on both bows above the
+/// waterline and across the transom, sized to the lettering (the renderer
+/// draws the text from the description on them).
+fn name_boards(hull: &HullGeometry, d: &VesselDescription) -> Vec<Part> {
+    let f = &hull.form;
+    let freeboard = hull.deck_y();
+    let letter_h = (0.12 * freeboard).clamp(0.25, 1.2);
+    let width = (0.6 * letter_h * d.hull_name.chars().count().max(4) as f32).min(0.3 * f.length_m);
+    let mut parts = Vec::new();
+    for (side, label) in [(-1.0f32, "port"), (1.0, "starboard")] {
+        let (p, n) = hull.side_point(0.3 * f.length_m, 0.55 * freeboard, side);
+        let along = (Vec3::X - n * n.x).normalize();
+        let up = n.cross(along) * side;
+        let mesh = box_mesh(
+            p + n * 0.002,
+            [along, up.normalize(), n],
+            Vec3::new(0.5 * width, 0.5 * letter_h, 0.004),
+            0.0,
+        );
+        parts.push(Part {
+            name: format!("Name {} ({label})", d.hull_name),
+            category: Category::Marking,
+            mesh,
+        });
+    }
+    let stern = hull.stations_x()[0];
+    let transom_hb = hull.half_breadth(stern, 0.5 * freeboard);
+    if transom_hb > 0.5 {
+        let w = (1.6 * transom_hb).min(width);
+        let mesh = box_mesh(
+            Vec3::new(stern - 0.002, 0.5 * freeboard, 0.0),
+            [Vec3::Z, Vec3::Y, Vec3::NEG_X],
+            Vec3::new(0.5 * w, 0.5 * letter_h, 0.004),
+            0.0,
+        );
+        parts.push(Part {
+            name: format!(
+                "Name and {} (transom)",
+                if d.imo.is_empty() {
+                    "port of registry"
+                } else {
+                    d.imo.as_str()
+                }
+            ),
+            category: Category::Marking,
+            mesh,
+        });
+    }
+    parts
 }
