@@ -27,4 +27,10 @@ if [ "${#missing[@]}" -gt 0 ]; then
   fi
 fi
 
+# Mesa wants a private runtime folder, and warns on every device without one.
+if [ -z "${XDG_RUNTIME_DIR:-}" ] || [ ! -d "${XDG_RUNTIME_DIR}" ]; then
+  export XDG_RUNTIME_DIR="${TMPDIR:-/tmp}/roview-xdg-$(id -u)"
+  mkdir -p "$XDG_RUNTIME_DIR" && chmod 0700 "$XDG_RUNTIME_DIR"
+fi
+
 cargo test --workspace --locked

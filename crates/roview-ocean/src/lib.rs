@@ -17,6 +17,8 @@
 pub mod frames;
 pub mod gerstner;
 pub mod ocean;
+pub mod water_optics;
 
 pub use gerstner::{GerstnerSwell, GerstnerWave};
 pub use ocean::{Current, Ocean, SeaPreset};
+pub use water_optics::WaterOptics;

@@ -104,3 +104,34 @@ fn frames_map_compass_and_euler_consistently() {
     }
     assert!((heading_deg_from_yaw(-0.5f64.to_radians()) - 359.5).abs() < 1e-9);
 }
+
+#[test]
+fn visibility_maps_to_physical_attenuation_and_scatter() {
+    use roview_ocean::WaterOptics;
+    use roview_ocean::water_optics::scattering_share;
+    for v in [5.0, 15.0, 35.0] {
+        let w = WaterOptics::from_visibility(v);
+        assert!(
+            (w.attenuation_rgb[1] - 4.6 / v).abs() < 1e-9,
+            "green c = 4.6/V"
+        );
+        assert!(
+            w.attenuation_rgb[0] > w.attenuation_rgb[1],
+            "red is lost first"
+        );
+    }
+    // Petzold's waters are reproduced at their own attenuations.
+    assert!((scattering_share(0.398) - 0.55).abs() < 1e-9);
+    assert!((scattering_share(2.19) - 0.83).abs() < 1e-9);
+    let (clear, murky) = (
+        WaterOptics::from_visibility(35.0),
+        WaterOptics::from_visibility(5.0),
+    );
+    assert!(
+        murky.scattering_rgb[1] / murky.attenuation_rgb[1]
+            > clear.scattering_rgb[1] / clear.attenuation_rgb[1] + 0.2
+    );
+    // Murky water veils more near the surface, and daylight fades with depth.
+    assert!(murky.veiling_light_rgb(2.0)[1] > clear.veiling_light_rgb(2.0)[1]);
+    assert!(clear.veiling_light_rgb(20.0)[1] < clear.veiling_light_rgb(2.0)[1]);
+}

@@ -1,0 +1,469 @@
+//! The wgpu device, the scene pipeline and offscreen capture with readback.
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::scene::{RenderScene, View};
+
+/// The scene pass's WGSL (its source lives in `shaders/`).
+pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
+
+/// What can go wrong setting up or drawing.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No adapter (no GPU and no software Vulkan such as lavapipe).
+    #[error("no graphics adapter: {0} (install mesa-vulkan-drivers for software Vulkan)")]
+    NoAdapter(String),
+    /// The device could not be created.
+    #[error("cannot create the graphics device: {0}")]
+    Device(String),
+    /// Reading the frame back failed.
+    #[error("cannot read the frame back: {0}")]
+    Readback(String),
+}
+
+/// A rendered frame in linear light, read back to the CPU.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    /// Width, px.
+    pub width: u32,
+    /// Height, px.
+    pub height: u32,
+    /// Linear RGBA per pixel, row-major from the top.
+    pub radiance: Vec<[f32; 4]>,
+    /// Range of the view ray to the first surface, m (0 where nothing).
+    pub range_m: Vec<f32>,
+}
+
+impl Frame {
+    /// 8-bit sRGB RGBA with a simple exposure (Reinhard on `exposure × L`).
+    pub fn to_srgb8(&self, exposure: f32) -> Vec<u8> {
+        let encode = |x: f32| {
+            let x = x * exposure;
+            let x = x / (1.0 + x);
+            let s = if x <= 0.003_130_8 {
+                12.92 * x
+            } else {
+                1.055 * x.powf(1.0 / 2.4) - 0.055
+            };
+            (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+        };
+        self.radiance
+            .iter()
+            .flat_map(|p| [encode(p[0]), encode(p[1]), encode(p[2]), 255])
+            .collect()
+    }
+
+    /// The fouling mask as 8-bit RGB: 255 where the channel is set.
+    pub fn to_mask8(&self) -> Vec<u8> {
+        self.radiance
+            .iter()
+            .flat_map(|p| {
+                [p[0], p[1], p[2]]
+                    .map(|c| if c > 0.5 { 255 } else { 0 })
+                    .into_iter()
+                    .chain([255])
+            })
+            .collect()
+    }
+
+    /// The range in centimetres, 16-bit (0 where nothing is hit).
+    pub fn to_range_cm(&self) -> Vec<u16> {
+        self.range_m
+            .iter()
+            .map(|r| (r * 100.0).round().clamp(0.0, 65535.0) as u16)
+            .collect()
+    }
+
+    /// Linear radiance at a pixel.
+    pub fn at(&self, x: u32, y: u32) -> [f32; 4] {
+        self.radiance[(y * self.width + x) as usize]
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct FrameUniform {
+    view_proj: [[f32; 4]; 4],
+    camera: [f32; 4],
+    attenuation: [f32; 4],
+    veil: [f32; 4],
+    diffuse: [f32; 4],
+    lamp_position: [f32; 4],
+    lamp_axis: [f32; 4],
+    fouling: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Vertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    attributes: [f32; 2],
+}
+
+const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+const RANGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Macrofouling threshold of the growth field for a Level of Fouling: the
+/// field is near-uniform on 0..1 on plain plating, so the threshold sets
+/// the covered share (LoF 2–5 bands of 1–5, 6–15, 16–40, 41–100%; above 1
+/// is none). Niches and the keel-ward bias raise the cover there.
+pub fn macrofouling_threshold(lof: u8) -> f32 {
+    match lof {
+        0 | 1 => 2.0,
+        2 => 0.93,
+        3 => 0.84,
+        4 => 0.66,
+        _ => 0.3,
+    }
+}
+
+/// The renderer: device, queue and the scene pipeline.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: wgpu::RenderPipeline,
+    bind_layout: wgpu::BindGroupLayout,
+    /// The adapter's name, for reports ("llvmpipe" on lavapipe).
+    pub adapter_name: String,
+}
+
+impl Renderer {
+    /// A renderer without a window, on any adapter (a CPU one such as
+    /// lavapipe is fine).
+    pub fn new_headless() -> Result<Self, RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface: None,
+            force_fallback_adapter: false,
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let adapter_name = adapter.get_info().name;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("roview"),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+        });
+        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("scene"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Ok(Self {
+            device,
+            queue,
+            pipeline,
+            bind_layout,
+            adapter_name,
+        })
+    }
+
+    fn uniform(scene: &RenderScene, aspect: f32) -> FrameUniform {
+        let c = &scene.camera;
+        let view = glam::camera::rh::view::look_to_mat4(c.position, c.forward.normalize(), c.up);
+        // Depth 0..1 (wgpu's clip convention, as DirectX's).
+        let proj = glam::camera::rh::proj::directx::perspective(
+            c.fov_y_deg.to_radians(),
+            aspect,
+            0.05,
+            2000.0,
+        );
+        let w = &scene.water;
+        let depth = (scene.sea_level_y - c.position.y).max(0.0) as f64;
+        let veil = w
+            .veiling_light_rgb(depth)
+            .map(|v| v as f32 * scene.daylight);
+        let kd = w.diffuse_attenuation_rgb().map(|v| v as f32);
+        let att = w.attenuation_rgb.map(|v| v as f32);
+        let mode = match scene.view {
+            View::Final => 0.0,
+            View::FoulingMask => 1.0,
+            View::Range => 2.0,
+        };
+        let (lamp_position, lamp_axis, lamps_on) = match scene.lamp {
+            Some(l) => (
+                [l.position.x, l.position.y, l.position.z, l.intensity],
+                {
+                    let a = l.axis.normalize();
+                    [a.x, a.y, a.z, l.half_angle_deg.to_radians().cos()]
+                },
+                1.0,
+            ),
+            None => ([0.0; 4], [0.0, 0.0, -1.0, 1.0], 0.0),
+        };
+        FrameUniform {
+            view_proj: (proj * view).to_cols_array_2d(),
+            camera: [c.position.x, c.position.y, c.position.z, mode],
+            attenuation: [att[0], att[1], att[2], scene.sea_level_y],
+            veil: [veil[0], veil[1], veil[2], scene.daylight],
+            diffuse: [kd[0], kd[1], kd[2], lamps_on],
+            lamp_position,
+            lamp_axis,
+            fouling: [
+                macrofouling_threshold(scene.fouling_lof),
+                if scene.fouling_lof >= 1 { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
+            ],
+        }
+    }
+
+    /// Renders the scene offscreen at `width × height` and reads it back.
+    pub fn render(
+        &self,
+        scene: &RenderScene,
+        width: u32,
+        height: u32,
+    ) -> Result<Frame, RenderError> {
+        let device = &self.device;
+        let uniform = Self::uniform(scene, width as f32 / height as f32);
+        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("frame"),
+            contents: bytemuck::bytes_of(&uniform),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &self.bind_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: ubuf.as_entire_binding(),
+            }],
+        });
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let target = |format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: None,
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let copy = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let radiance = target(RADIANCE_FORMAT, copy);
+        let range = target(RANGE_FORMAT, copy);
+        let depth = target(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let views = [&radiance, &range, &depth].map(|t| t.create_view(&Default::default()));
+
+        let meshes: Vec<(wgpu::Buffer, wgpu::Buffer, u32)> = scene
+            .meshes
+            .iter()
+            .filter(|m| !m.triangles.is_empty())
+            .map(|m| {
+                let vertices: Vec<Vertex> = (0..m.positions.len())
+                    .map(|i| Vertex {
+                        position: m.positions[i].to_array(),
+                        normal: m.normals.get(i).copied().unwrap_or(Vec3::Y).to_array(),
+                        attributes: [
+                            m.niche.get(i).copied().unwrap_or(0.0),
+                            m.material as u32 as f32,
+                        ],
+                    })
+                    .collect();
+                let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
+                let vb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: None,
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                let ib = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: None,
+                    contents: bytemuck::cast_slice(&indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                });
+                (vb, ib, indices.len() as u32)
+            })
+            .collect();
+
+        let underwater = scene.camera.position.y < scene.sea_level_y;
+        let background = if scene.view == View::Final && underwater {
+            wgpu::Color {
+                r: uniform.veil[0] as f64,
+                g: uniform.veil[1] as f64,
+                b: uniform.veil[2] as f64,
+                a: 1.0,
+            }
+        } else if scene.view == View::Final {
+            wgpu::Color {
+                r: 0.55,
+                g: 0.65,
+                b: 0.8,
+                a: 1.0,
+            }
+        } else {
+            wgpu::Color::BLACK
+        };
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[
+                    Some(wgpu::RenderPassColorAttachment {
+                        view: &views[0],
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(background),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    }),
+                    Some(wgpu::RenderPassColorAttachment {
+                        view: &views[1],
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    }),
+                ],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &views[2],
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            for (vb, ib, n) in &meshes {
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*n, 0, 0..1);
+            }
+        }
+        let read =
+            |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, bytes_per_px: u32| {
+                let row = (width * bytes_per_px).div_ceil(256) * 256;
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: None,
+                    size: (row * height) as u64,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                });
+                encoder.copy_texture_to_buffer(
+                    texture.as_image_copy(),
+                    wgpu::TexelCopyBufferInfo {
+                        buffer: &buffer,
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: 0,
+                            bytes_per_row: Some(row),
+                            rows_per_image: Some(height),
+                        },
+                    },
+                    size,
+                );
+                (buffer, row)
+            };
+        let (rad_buf, rad_row) = read(&mut encoder, &radiance, 16);
+        let (range_buf, range_row) = read(&mut encoder, &range, 4);
+        self.queue.submit([encoder.finish()]);
+
+        let fetch =
+            |buffer: &wgpu::Buffer, row: u32, px_bytes: u32| -> Result<Vec<f32>, RenderError> {
+                let slice = buffer.slice(..);
+                slice.map_async(wgpu::MapMode::Read, |_| {});
+                device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: None,
+                        timeout: None,
+                    })
+                    .map_err(|e| RenderError::Readback(e.to_string()))?;
+                let data = slice
+                    .get_mapped_range()
+                    .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
+                let mut out = Vec::with_capacity((width * height * px_bytes / 4) as usize);
+                for y in 0..height {
+                    let start = (y * row) as usize;
+                    let bytes = &data[start..start + (width * px_bytes) as usize];
+                    out.extend(
+                        bytes
+                            .chunks_exact(4)
+                            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+                    );
+                }
+                Ok(out)
+            };
+        let rad = fetch(&rad_buf, rad_row, 16)?;
+        let range_m = fetch(&range_buf, range_row, 4)?;
+        Ok(Frame {
+            width,
+            height,
+            radiance: rad
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect(),
+            range_m,
+        })
+    }
+}

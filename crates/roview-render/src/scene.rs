@@ -1,0 +1,152 @@
+//! The plain scene description the renderer draws: no rapier, no sim.
+
+use glam::Vec3;
+use roview_ocean::WaterOptics;
+
+/// Surface kinds of the PBR-lite model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Material {
+    /// Painted steel: antifouling red below the boot-top, black above.
+    PaintedSteel = 0,
+    /// Concrete (quay, pier).
+    Concrete = 1,
+    /// Sand and silt (seabed).
+    Sand = 2,
+    /// Rubber (fenders).
+    Rubber = 3,
+    /// Bronze and zinc fittings (propellers, anodes, gratings).
+    Fitting = 4,
+    /// A perfectly black target, for calibration.
+    Black = 5,
+}
+
+/// A triangle mesh in world coordinates.
+#[derive(Clone, Debug)]
+pub struct RenderMesh {
+    /// Positions, m.
+    pub positions: Vec<Vec3>,
+    /// Unit normals.
+    pub normals: Vec<Vec3>,
+    /// Fouling niche weight per vertex, 0..1.
+    pub niche: Vec<f32>,
+    /// Counter-clockwise triangles.
+    pub triangles: Vec<[u32; 3]>,
+    /// What it is made of.
+    pub material: Material,
+}
+
+/// A pinhole camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// Eye position, world, m.
+    pub position: Vec3,
+    /// Viewing direction.
+    pub forward: Vec3,
+    /// Up direction.
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+}
+
+/// The vehicle's flood lamp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lamp {
+    /// Position, world, m.
+    pub position: Vec3,
+    /// Beam axis.
+    pub axis: Vec3,
+    /// Half angle of the flood, degrees.
+    pub half_angle_deg: f32,
+    /// Radiant intensity relative to the surface daylight (at 1 m).
+    pub intensity: f32,
+}
+
+/// Which image to produce.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// What the pilot sees.
+    Final,
+    /// R: macrofouling, G: slime, B: underwater hull (tools and tests).
+    FoulingMask,
+    /// The view ray's range.
+    Range,
+}
+
+/// Everything one frame draws.
+#[derive(Clone, Debug)]
+pub struct RenderScene {
+    /// The camera.
+    pub camera: Camera,
+    /// The meshes.
+    pub meshes: Vec<RenderMesh>,
+    /// The water's optics (visibility).
+    pub water: WaterOptics,
+    /// Sea level, world y, m.
+    pub sea_level_y: f32,
+    /// Surface daylight irradiance (relative; 1 is a bright overcast day).
+    pub daylight: f32,
+    /// The flood lamp, when the lights are on.
+    pub lamp: Option<Lamp>,
+    /// Level of Fouling, 0–5.
+    pub fouling_lof: u8,
+    /// Which view.
+    pub view: View,
+}
+
+impl RenderScene {
+    /// Open water: no meshes, the camera 5 m deep looking north.
+    pub fn open_water(visibility_m: f64) -> Self {
+        Self {
+            camera: Camera {
+                position: Vec3::new(0.0, -5.0, 0.0),
+                forward: Vec3::NEG_Z,
+                up: Vec3::Y,
+                fov_y_deg: 60.0,
+            },
+            meshes: Vec::new(),
+            water: WaterOptics::from_visibility(visibility_m),
+            sea_level_y: 0.0,
+            daylight: 1.0,
+            lamp: None,
+            fouling_lof: 0,
+            view: View::Final,
+        }
+    }
+}
+
+/// A closed axis-aligned box as a render mesh.
+pub fn box_render_mesh(centre: Vec3, half: Vec3, material: Material) -> RenderMesh {
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut triangles = Vec::new();
+    let faces: [(Vec3, Vec3, Vec3); 6] = [
+        (Vec3::X, Vec3::Y, Vec3::Z),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::Z, Vec3::X),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y, Vec3::X),
+    ];
+    for (n, u, v) in faces {
+        let base = positions.len() as u32;
+        for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            positions.push(centre + (n + u * su + v * sv) * half);
+            normals.push(n);
+        }
+        // Counter-clockwise seen along −n when u × v = n.
+        if u.cross(v).dot(n) > 0.0 {
+            triangles.push([base, base + 1, base + 2]);
+            triangles.push([base, base + 2, base + 3]);
+        } else {
+            triangles.push([base, base + 2, base + 1]);
+            triangles.push([base, base + 3, base + 2]);
+        }
+    }
+    RenderMesh {
+        niche: vec![0.0; positions.len()],
+        positions,
+        normals,
+        triangles,
+        material,
+    }
+}

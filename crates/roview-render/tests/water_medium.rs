@@ -1,0 +1,127 @@
+//! The renderer's water is physical: a black target's contrast against
+//! open water falls as e^(−c r) with the fitted c within 15% of 4.6/V for
+//! V = 5, 15 and 35 m; the range view reports the distance to the surface
+//! hit; the lamp lights what is in its cone. Rendered on whatever adapter
+//! is there (lavapipe on machines without a GPU).
+
+use glam::Vec3;
+use roview_render::{Lamp, Material, RenderScene, Renderer, View, box_render_mesh};
+
+const SIZE: u32 = 64;
+
+fn renderer() -> Renderer {
+    Renderer::new_headless().expect("a graphics adapter (install mesa-vulkan-drivers for lavapipe)")
+}
+
+fn black_target_at(scene: &mut RenderScene, range: f32) {
+    let c = scene.camera.position;
+    scene.meshes = vec![box_render_mesh(
+        c + Vec3::new(0.0, 0.0, -range - 0.05),
+        Vec3::new(0.2 * range, 0.2 * range, 0.05),
+        Material::Black,
+    )];
+}
+
+#[test]
+fn black_target_contrast_falls_as_exp_minus_c_r() {
+    let r = renderer();
+    for v in [5.0f32, 15.0, 35.0] {
+        let mut points = Vec::new();
+        for f in [0.1f32, 0.2, 0.35, 0.5] {
+            let range = f * v;
+            let mut scene = RenderScene::open_water(v as f64);
+            black_target_at(&mut scene, range);
+            let frame = r.render(&scene, SIZE, SIZE).unwrap();
+            let target = frame.at(SIZE / 2, SIZE / 2)[1];
+            let water = frame.at(1, 1)[1];
+            let contrast = (water - target) / water;
+            points.push((range as f64, (contrast as f64).ln()));
+        }
+        // Least-squares slope of ln C against r is −c.
+        let n = points.len() as f64;
+        let (sx, sy) = points
+            .iter()
+            .fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+        let (mx, my) = (sx / n, sy / n);
+        let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+            / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+        let fitted = -slope;
+        let expected = 4.6 / v as f64;
+        assert!(
+            (fitted - expected).abs() < 0.15 * expected,
+            "V = {v} m: fitted c = {fitted:.3}, 4.6/V = {expected:.3}"
+        );
+    }
+}
+
+#[test]
+fn murkier_water_is_shorter_range_and_heavier_veil() {
+    let r = renderer();
+    let mut clear = RenderScene::open_water(35.0);
+    let mut murky = RenderScene::open_water(5.0);
+    // Near the surface, where a harbour dive starts: the milky veil of
+    // murky water is brighter than clear water's blue, not darker.
+    clear.camera.position.y = -1.5;
+    murky.camera.position.y = -1.5;
+    black_target_at(&mut clear, 4.0);
+    black_target_at(&mut murky, 4.0);
+    let (fc, fm) = (
+        r.render(&clear, SIZE, SIZE).unwrap(),
+        r.render(&murky, SIZE, SIZE).unwrap(),
+    );
+    let contrast = |f: &roview_render::Frame| (f.at(1, 1)[1] - f.at(32, 32)[1]) / f.at(1, 1)[1];
+    assert!(
+        contrast(&fm) < 0.5 * contrast(&fc),
+        "murky water hides the target sooner"
+    );
+    assert!(
+        fm.at(1, 1)[1] > fc.at(1, 1)[1],
+        "murky water veils more near the surface, not only darker"
+    );
+}
+
+#[test]
+fn the_range_view_measures_the_view_ray() {
+    let r = renderer();
+    let mut scene = RenderScene::open_water(15.0);
+    black_target_at(&mut scene, 6.0);
+    scene.view = View::Range;
+    let frame = r.render(&scene, SIZE, SIZE).unwrap();
+    let centre = frame.range_m[(SIZE / 2 * SIZE + SIZE / 2) as usize];
+    assert!((centre - 6.0).abs() < 0.05, "range at the centre {centre}");
+    assert_eq!(frame.range_m[0], 0.0, "nothing hit: 0");
+    let cm = frame.to_range_cm();
+    assert!((cm[(SIZE / 2 * SIZE + SIZE / 2) as usize] as i32 - 600).abs() <= 5);
+}
+
+#[test]
+fn the_flood_lamp_lights_its_cone_and_switches_off() {
+    let r = renderer();
+    let mut scene = RenderScene::open_water(15.0);
+    let c = scene.camera.position;
+    // A grey wall 3 m ahead; the lamp points at its left half only.
+    scene.meshes = vec![box_render_mesh(
+        c + Vec3::new(0.0, 0.0, -3.1),
+        Vec3::new(4.0, 4.0, 0.1),
+        Material::Concrete,
+    )];
+    scene.daylight = 0.2;
+    scene.lamp = Some(Lamp {
+        position: c,
+        axis: Vec3::new(-0.6, 0.0, -1.0),
+        half_angle_deg: 20.0,
+        intensity: 6.0,
+    });
+    let on = r.render(&scene, SIZE, SIZE).unwrap();
+    let (in_cone, out_of_cone) = (on.at(14, 32)[1], on.at(54, 32)[1]);
+    assert!(
+        in_cone > 1.5 * out_of_cone,
+        "cone {in_cone} vs outside {out_of_cone}"
+    );
+    scene.lamp = None;
+    let off = r.render(&scene, SIZE, SIZE).unwrap();
+    assert!(
+        off.at(14, 32)[1] < 0.7 * in_cone,
+        "switching the lamp off darkens its spot"
+    );
+}

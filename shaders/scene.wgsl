@@ -1,0 +1,148 @@
+// The scene pass: meshes lit by depth-attenuated daylight and the vehicle's
+// flood lamp, seen through the water medium along the view ray's range
+// (Akkaynak & Treibitz 2018: I = J e^(-c r) + B_inf (1 - e^(-c r))), with
+// procedural fouling keyed by the mesh's niche weight and waterline height.
+// Writes linear radiance and the range; `view_mode` selects the tool views.
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    // xyz camera position (world), w: view mode (0 final, 1 fouling mask, 2 range).
+    camera: vec4<f32>,
+    // rgb beam attenuation c (1/m), w: sea level y.
+    attenuation: vec4<f32>,
+    // rgb veiling light B_inf at the camera's depth, w: daylight at the surface.
+    veil: vec4<f32>,
+    // rgb diffuse attenuation K_d of daylight (1/m), w: lamps on (0 or 1).
+    diffuse: vec4<f32>,
+    // xyz lamp position, w: lamp radiant intensity (relative).
+    lamp_position: vec4<f32>,
+    // xyz lamp axis, w: cosine of the flood's half angle.
+    lamp_axis: vec4<f32>,
+    // x: macrofouling threshold (above 1: none), y: slime (0 or 1), zw: unused.
+    fouling: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    // x: niche weight, y: material id.
+    @location(2) attributes: vec2<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) attributes: vec2<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    out.clip = frame.view_proj * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.attributes = v.attributes;
+    return out;
+}
+
+struct FragmentOut {
+    @location(0) radiance: vec4<f32>,
+    @location(1) range: vec4<f32>,
+};
+
+fn hash3(p: vec3<f32>) -> f32 {
+    let q = fract(p * vec3<f32>(0.1031, 0.1030, 0.0973));
+    let r = q + dot(q, q.yxz + 33.33);
+    return fract((r.x + r.y) * r.z);
+}
+
+// Value noise, trilinear, in [0, 1].
+fn noise(p: vec3<f32>) -> f32 {
+    let i = floor(p);
+    let f = fract(p);
+    let u = f * f * (3.0 - 2.0 * f);
+    let a = mix(mix(hash3(i), hash3(i + vec3<f32>(1.0, 0.0, 0.0)), u.x),
+                mix(hash3(i + vec3<f32>(0.0, 1.0, 0.0)), hash3(i + vec3<f32>(1.0, 1.0, 0.0)), u.x), u.y);
+    let b = mix(mix(hash3(i + vec3<f32>(0.0, 0.0, 1.0)), hash3(i + vec3<f32>(1.0, 0.0, 1.0)), u.x),
+                mix(hash3(i + vec3<f32>(0.0, 1.0, 1.0)), hash3(i + vec3<f32>(1.0, 1.0, 1.0)), u.x), u.y);
+    return mix(a, b, u.z);
+}
+
+// Growth field in [0, 1]: patchy noise pulled up in niches and toward the keel.
+fn growth(world: vec3<f32>, niche: f32) -> f32 {
+    let n = 0.6 * noise(world * 1.7) + 0.4 * noise(world * 5.3);
+    let below = clamp(-(world.y - frame.attenuation.w) / 6.0, 0.0, 1.0);
+    return clamp(n + 0.35 * niche + 0.15 * below - 0.2, 0.0, 1.0);
+}
+
+fn albedo_of(material: f32, world: vec3<f32>) -> vec3<f32> {
+    let m = u32(material + 0.5);
+    if (m == 0u) {
+        // Painted steel: red antifouling below the boot-top, black above,
+        // a white boot-top stripe at the waterline.
+        let h = world.y - frame.attenuation.w;
+        if (h > 0.25) { return vec3<f32>(0.05, 0.05, 0.055); }
+        if (h > -0.1) { return vec3<f32>(0.7, 0.7, 0.68); }
+        return vec3<f32>(0.32, 0.07, 0.05);
+    }
+    if (m == 1u) { return vec3<f32>(0.45, 0.44, 0.42); }      // concrete
+    if (m == 2u) { return vec3<f32>(0.36, 0.33, 0.26); }      // sand and silt
+    if (m == 3u) { return vec3<f32>(0.04, 0.04, 0.04); }      // rubber
+    if (m == 4u) { return vec3<f32>(0.55, 0.45, 0.3); }       // bronze and zinc fittings
+    return vec3<f32>(0.0, 0.0, 0.0);                          // a black target
+}
+
+@fragment
+fn fs_main(v: VertexOut) -> FragmentOut {
+    var out: FragmentOut;
+    let to_camera = frame.camera.xyz - v.world;
+    let range = length(to_camera);
+    let view_dir = to_camera / max(range, 1e-4);
+    let n = normalize(v.normal);
+    let niche = v.attributes.x;
+    let material = v.attributes.y;
+    let sea = frame.attenuation.w;
+    let underwater = v.world.y < sea;
+    let g = growth(v.world, niche);
+    let hull = u32(material + 0.5) == 0u || u32(material + 0.5) == 4u;
+    let macro_fouled = hull && underwater && g > frame.fouling.x;
+    let slimed = hull && underwater && frame.fouling.y > 0.5;
+
+    let mode = u32(frame.camera.w + 0.5);
+    if (mode == 1u) {
+        out.radiance = vec4<f32>(select(0.0, 1.0, macro_fouled), select(0.0, 1.0, slimed), select(0.0, 1.0, hull && underwater), 1.0);
+        out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
+        return out;
+    }
+
+    var albedo = albedo_of(material, v.world);
+    if (slimed) { albedo = mix(albedo, vec3<f32>(0.16, 0.15, 0.07), 0.55); }
+    if (macro_fouled) { albedo = mix(vec3<f32>(0.42, 0.4, 0.33), vec3<f32>(0.12, 0.2, 0.08), noise(v.world * 9.0)); }
+
+    // Daylight from above, attenuated down to the surface point.
+    let depth = max(sea - v.world.y, 0.0);
+    let daylight = frame.veil.w * exp(-frame.diffuse.rgb * depth);
+    let sky = 0.35 + 0.65 * max(n.y, 0.0);
+    var lit = albedo * daylight * sky;
+
+    // The flood lamp: a cone with inverse-square falloff, attenuated on its
+    // way out to the surface.
+    if (frame.diffuse.w > 0.5) {
+        let to_lamp = frame.lamp_position.xyz - v.world;
+        let d = length(to_lamp);
+        let l = to_lamp / max(d, 1e-4);
+        let cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-l, frame.lamp_axis.xyz));
+        let lambert = max(dot(n, l), 0.0);
+        lit += albedo * frame.lamp_position.w * cone * lambert * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
+    }
+
+    // The water between the surface point and the camera.
+    let t = exp(-frame.attenuation.rgb * range);
+    let color = select(lit, lit * t + frame.veil.rgb * (1.0 - t), underwater);
+    out.radiance = vec4<f32>(color, 1.0);
+    out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
+    return out;
+}
