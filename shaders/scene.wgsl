@@ -92,6 +92,7 @@ fn albedo_of(material: f32, world: vec3<f32>) -> vec3<f32> {
     if (m == 2u) { return vec3<f32>(0.36, 0.33, 0.26); }      // sand and silt
     if (m == 3u) { return vec3<f32>(0.04, 0.04, 0.04); }      // rubber
     if (m == 4u) { return vec3<f32>(0.55, 0.45, 0.3); }       // bronze and zinc fittings
+    if (m == 6u) { return vec3<f32>(0.8, 0.8, 0.78); }        // white paint
     return vec3<f32>(0.0, 0.0, 0.0);                          // a black target
 }
 
@@ -139,9 +140,12 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         lit += albedo * frame.lamp_position.w * cone * lambert * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
     }
 
-    // The water between the surface point and the camera.
+    // The water between the surface point and the camera: all of the ray
+    // when either end is under water (the surface itself is not drawn yet,
+    // so above-water geometry seen from below stays behind the medium).
     let t = exp(-frame.attenuation.rgb * range);
-    let color = select(lit, lit * t + frame.veil.rgb * (1.0 - t), underwater);
+    let wet_ray = underwater || frame.camera.y < sea;
+    let color = select(lit, lit * t + frame.veil.rgb * (1.0 - t), wet_ray);
     out.radiance = vec4<f32>(color, 1.0);
     out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
     return out;

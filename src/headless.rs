@@ -21,6 +21,9 @@ pub enum HeadlessError {
     /// The physics went non-finite (exit 3); outputs up to it are written.
     #[error("{0}")]
     Sim(SimError),
+    /// The renderer could not start or draw (exit 1).
+    #[error("{0}")]
+    Render(String),
     /// Writing the outputs failed (exit 1).
     #[error("{context}: {source}")]
     Io {
@@ -37,7 +40,7 @@ impl HeadlessError {
         match self {
             Self::Scenario(_) | Self::Log(_) => 2,
             Self::Sim(_) => 3,
-            Self::Io { .. } => 1,
+            Self::Io { .. } | Self::Render(_) => 1,
         }
     }
 }

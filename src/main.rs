@@ -6,6 +6,7 @@
 //! subcommand is given; until then that prints this help.
 
 mod headless;
+mod render_cmd;
 mod vessels_cmd;
 
 use std::path::PathBuf;
@@ -38,6 +39,29 @@ enum Commands {
     },
     /// Re-run a command log (a run's inputs.log) and write the same outputs
     /// again; the telemetry is identical bit for bit on the same build.
+    /// Render one moment of a scenario headless to a PNG: the pilot's view,
+    /// a chase or an orbit camera, or the fouling-mask and range tool views.
+    Render {
+        /// The scenario.
+        #[arg(long, value_name = "FILE")]
+        scenario: PathBuf,
+        /// The PNG to write.
+        #[arg(long, value_name = "F.png")]
+        out: PathBuf,
+        /// Image size.
+        #[arg(long, value_name = "WxH", default_value = "960x540", value_parser = render_cmd::parse_size)]
+        size: (u32, u32),
+        /// Simulation time of the moment, s.
+        #[arg(long, value_name = "T", default_value_t = 0.0)]
+        at_s: f64,
+        /// Camera.
+        #[arg(long, value_enum, default_value_t = render_cmd::CameraKind::Fpv)]
+        camera: render_cmd::CameraKind,
+        /// View: final, fouling-mask (R macro, G slime, B underwater hull)
+        /// or range (16-bit grey, centimetres).
+        #[arg(long, value_enum, default_value_t = render_cmd::ViewKind::Final)]
+        view: render_cmd::ViewKind,
+    },
     /// List the installed vessels (assets/vessels, or $ROVIEW_ASSETS/vessels)
     /// with their component counts; check a new vessel file; export a
     /// vessel to glTF for any 3D viewer.
@@ -82,6 +106,21 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Commands::Headless { scenario, out }) => headless::run_scenario(&scenario, &out),
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
+        Some(Commands::Render {
+            scenario,
+            out,
+            size,
+            at_s,
+            camera,
+            view,
+        }) => render_cmd::run(&render_cmd::RenderArgs {
+            scenario,
+            out,
+            size,
+            at_s,
+            camera,
+            view,
+        }),
         Some(Commands::Vessels {
             json,
             check,

@@ -106,17 +106,20 @@ const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 const RANGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Macrofouling threshold of the growth field for a Level of Fouling: the
-/// field is near-uniform on 0..1 on plain plating, so the threshold sets
-/// the covered share (LoF 2–5 bands of 1–5, 6–15, 16–40, 41–100%; above 1
-/// is none). Niches and the keel-ward bias raise the cover there.
+/// Macrofouling threshold of the shader's growth field for a Level of
+/// Fouling: the share of the underwater hull whose growth exceeds it is
+/// the macrofouling cover. Calibrated on the shipped hulls (the
+/// `fouling_sweep` example measures it) to the middle of the Floerl
+/// et al. (2005) bands, 1–5, 6–15, 16–40 and 41–100% for LoF 2–5; above
+/// 1 means none (LoF 0 clean, LoF 1 slime only). Niches and the keel-ward
+/// bias of the field raise the cover there.
 pub fn macrofouling_threshold(lof: u8) -> f32 {
     match lof {
         0 | 1 => 2.0,
-        2 => 0.93,
-        3 => 0.84,
-        4 => 0.66,
-        _ => 0.3,
+        2 => 0.85,
+        3 => 0.72,
+        4 => 0.60,
+        _ => 0.36,
     }
 }
 
@@ -134,8 +137,13 @@ impl Renderer {
     /// A renderer without a window, on any adapter (a CPU one such as
     /// lavapipe is fine).
     pub fn new_headless() -> Result<Self, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        // Vulkan, Metal or DX12 unless WGPU_BACKEND says otherwise: the GL
+        // backend would probe EGL and complain on headless machines.
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if std::env::var_os("WGPU_BACKEND").is_none() {
+            desc.backends = wgpu::Backends::PRIMARY;
+        }
+        let instance = wgpu::Instance::new(desc);
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             compatible_surface: None,

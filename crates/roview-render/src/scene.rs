@@ -18,6 +18,8 @@ pub enum Material {
     Fitting = 4,
     /// A perfectly black target, for calibration.
     Black = 5,
+    /// White paint (draft marks, names).
+    WhitePaint = 6,
 }
 
 /// A triangle mesh in world coordinates.

@@ -35,8 +35,8 @@ pub use obstacle::ObstacleSpec;
 /// The frame conventions, re-exported from the ocean crate where they live.
 pub use roview_ocean::frames;
 pub use roview_tether::{Reel, Tether, TetherParameters, TetherState};
-pub use run::{RunSummary, run};
-pub use scenario::{Scenario, ScenarioError};
+pub use run::{CommandCursor, RunSummary, run, simulate};
+pub use scenario::{RenderSettings, Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
 pub use sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 pub use sim_error::SimError;

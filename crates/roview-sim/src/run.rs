@@ -70,13 +70,9 @@ pub fn run<E>(
     let start = sim.vehicle_state().position_m;
     let mut last = [start.x, start.y, start.z];
     summary.final_position_m = last;
-    let mut next = 0;
-    let mut command = Command::default();
+    let mut cursor = CommandCursor::new(log);
     for step in 0..log.steps {
-        while next < log.commands.len() && log.commands[next].0 <= step {
-            command = log.commands[next].1;
-            next += 1;
-        }
+        let command = cursor.at(step);
         let row = match sim.step(&command) {
             Ok(row) => row,
             Err(e) => {
@@ -111,4 +107,41 @@ pub fn run<E>(
         summary.max_depth_m = 0.0;
     }
     Ok((summary, None))
+}
+
+/// Walks a log's command changes in step order.
+pub struct CommandCursor<'a> {
+    log: &'a InputLog,
+    next: usize,
+    command: Command,
+}
+
+impl<'a> CommandCursor<'a> {
+    /// At the start of the log.
+    pub fn new(log: &'a InputLog) -> Self {
+        Self {
+            log,
+            next: 0,
+            command: Command::default(),
+        }
+    }
+
+    /// The command in force at `step` (steps asked in increasing order).
+    pub fn at(&mut self, step: u64) -> Command {
+        while self.next < self.log.commands.len() && self.log.commands[self.next].0 <= step {
+            self.command = self.log.commands[self.next].1;
+            self.next += 1;
+        }
+        self.command
+    }
+}
+
+/// The world after `steps` steps of a log: for rendering a moment of it.
+pub fn simulate(log: &InputLog, steps: u64) -> Result<Sim, SimError> {
+    let mut sim = Sim::new(log.config.clone())?;
+    let mut cursor = CommandCursor::new(log);
+    for step in 0..steps.min(log.steps) {
+        sim.step(&cursor.at(step))?;
+    }
+    Ok(sim)
 }

@@ -111,6 +111,19 @@ pub struct Scenario {
     pub obstacles: Vec<ObstacleSpec>,
     /// The vessel moored in the harbour, if the scenario names one.
     pub vessel: Option<VesselDescription>,
+    /// Horizontal visibility of the water, m (5–35; default 15).
+    pub visibility_m: f64,
+    /// Level of Fouling of the hull, 0–5 (default 2).
+    pub fouling_lof: u8,
+    /// Rendering choices.
+    pub render: RenderSettings,
+}
+
+/// `[render]`: what the renderer draws.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RenderSettings {
+    /// The vehicle's lamps on (default true).
+    pub lights: bool,
 }
 
 // --- the file as written -------------------------------------------------
@@ -127,10 +140,19 @@ struct RawScenario {
     scene: Option<RawScene>,
     tether: Option<RawTether>,
     vessel: Option<Spanned<String>>,
+    visibility_m: Option<Spanned<f64>>,
+    fouling_lof: Option<Spanned<i64>>,
+    render: Option<RawRender>,
     #[serde(default)]
     input: Vec<RawInput>,
     #[serde(default)]
     obstacle: Vec<RawObstacle>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRender {
+    lights: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -505,6 +527,18 @@ impl Scenario {
             tether,
             obstacles,
             vessel: harbour.map(|h| h.vessel.description),
+            visibility_m: match &raw.visibility_m {
+                None => 15.0,
+                Some(v) => finite_in(&src, v, 5.0, 35.0, "visibility_m")?,
+            },
+            fouling_lof: match &raw.fouling_lof {
+                None => 2,
+                Some(l) if (0..=5).contains(l.get_ref()) => *l.get_ref() as u8,
+                Some(l) => return Err(src.error(l, "fouling_lof must be a Level of Fouling 0..=5")),
+            },
+            render: RenderSettings {
+                lights: raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true),
+            },
         })
     }
 
