@@ -74,6 +74,8 @@ pub fn scene_of(
     let forward = (state.world_from_body * DVec3::X).as_vec3();
     let fpv = p.as_vec3() + forward * 0.25;
     let mut scene = RenderScene::open_water(scenario.visibility_m);
+    scene.swell = sim.config().ocean.swell.clone();
+    scene.time_s = sim.time_s();
     scene.fouling_lof = scenario.fouling_lof;
     scene.view = match view {
         ViewKind::Final => View::Final,

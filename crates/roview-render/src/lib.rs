@@ -14,5 +14,7 @@ pub mod renderer;
 pub mod scene;
 
 pub use harbour_scene::{flat_seabed, harbour_meshes};
-pub use renderer::{Frame, RenderError, Renderer, SCENE_WGSL, macrofouling_threshold};
+pub use renderer::{
+    COMMON_WGSL, Frame, RenderError, Renderer, SCENE_WGSL, SURFACE_WGSL, macrofouling_threshold,
+};
 pub use scene::{Camera, Lamp, Material, RenderMesh, RenderScene, View, box_render_mesh};

@@ -5,8 +5,29 @@ use wgpu::util::DeviceExt;
 
 use crate::scene::{RenderScene, View};
 
-/// The scene pass's WGSL (its source lives in `shaders/`).
+/// WGSL shared by every pass (`shaders/common.wgsl`), prepended to each.
+pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
+/// The scene pass (`shaders/scene.wgsl`).
 pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
+/// The sea surface pass (`shaders/surface.wgsl`).
+pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+
+/// Half-extent of the drawn sea surface round the camera, m, and its grid
+/// spacing: 0.5 m keeps the triangles within a millimetre of the analytic
+/// Gerstner surface for the shortest preset wave (6 m).
+const SURFACE_HALF_EXTENT_M: f32 = 40.0;
+const SURFACE_SPACING_M: f32 = 0.5;
+/// Most swell components the surface pass takes.
+const MAX_WAVES: usize = 4;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct WavesUniform {
+    info: [f32; 4],
+    shape: [[f32; 4]; MAX_WAVES],
+    direction: [[f32; 4]; MAX_WAVES],
+    sky: [f32; 4],
+}
 
 /// What can go wrong setting up or drawing.
 #[derive(Debug, thiserror::Error)]
@@ -129,6 +150,8 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pipeline: wgpu::RenderPipeline,
     bind_layout: wgpu::BindGroupLayout,
+    surface_pipeline: wgpu::RenderPipeline,
+    surface_layout: wgpu::BindGroupLayout,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
 }
@@ -159,7 +182,11 @@ impl Renderer {
         .map_err(|e| RenderError::Device(e.to_string()))?;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SCENE_WGSL}").into()),
+        });
+        let surface_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("surface.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SURFACE_WGSL}").into()),
         });
         let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
@@ -174,6 +201,26 @@ impl Renderer {
                 count: None,
             }],
         });
+        let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("surface"),
+            entries: &[uniform_entry(0), uniform_entry(1)],
+        });
+        let surface_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("surface"),
+                bind_group_layouts: &[Some(&surface_layout)],
+                immediate_size: 0,
+            });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
             bind_group_layouts: &[Some(&bind_layout)],
@@ -214,11 +261,48 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let rest = wgpu::vertex_attr_array![0 => Float32x2];
+        let surface_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("surface"),
+            layout: Some(&surface_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &surface_module,
+                entry_point: Some("vs_surface"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: 8,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &rest,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &surface_module,
+                entry_point: Some("fs_surface"),
+                compilation_options: Default::default(),
+                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         Ok(Self {
             device,
             queue,
             pipeline,
             bind_layout,
+            surface_pipeline,
+            surface_layout,
             adapter_name,
         })
     }
@@ -348,6 +432,39 @@ impl Renderer {
             })
             .collect();
 
+        // The sea surface: a rest grid round the camera, displaced on the GPU.
+        let waves = waves_uniform(scene);
+        let wbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("waves"),
+            contents: bytemuck::bytes_of(&waves),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let surface_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("surface"),
+            layout: &self.surface_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: ubuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wbuf.as_entire_binding(),
+                },
+            ],
+        });
+        let (grid, grid_indices) = surface_grid(scene.camera.position);
+        let grid_vb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("surface grid"),
+            contents: bytemuck::cast_slice(&grid),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let grid_ib = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("surface grid"),
+            contents: bytemuck::cast_slice(&grid_indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+
         let underwater = scene.camera.position.y < scene.sea_level_y;
         let background = if scene.view == View::Final && underwater {
             wgpu::Color {
@@ -409,6 +526,11 @@ impl Renderer {
                 pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..*n, 0, 0..1);
             }
+            pass.set_pipeline(&self.surface_pipeline);
+            pass.set_bind_group(0, &surface_bind, &[]);
+            pass.set_vertex_buffer(0, grid_vb.slice(..));
+            pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
         }
         let read =
             |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, bytes_per_px: u32| {
@@ -474,4 +596,60 @@ impl Renderer {
             range_m,
         })
     }
+}
+
+/// The swell's components for the GPU, phases reduced to φ − ω t mod 2π
+/// in f64 so long runs keep their precision in f32.
+fn waves_uniform(scene: &RenderScene) -> WavesUniform {
+    let mut u = WavesUniform {
+        info: [0.0, scene.sea_level_y, 0.0, 0.0],
+        shape: [[0.0; 4]; MAX_WAVES],
+        direction: [[0.0; 4]; MAX_WAVES],
+        sky: [
+            0.75 * scene.daylight,
+            0.85 * scene.daylight,
+            1.0 * scene.daylight,
+            0.0,
+        ],
+    };
+    let waves = &scene.swell.waves;
+    u.info[0] = waves.len().min(MAX_WAVES) as f32;
+    for (i, w) in waves.iter().take(MAX_WAVES).enumerate() {
+        let phase =
+            (w.phase_rad - w.angular_frequency() * scene.time_s).rem_euclid(std::f64::consts::TAU);
+        u.shape[i] = [
+            w.amplitude_m as f32,
+            w.wavenumber() as f32,
+            w.steepness as f32,
+            phase as f32,
+        ];
+        let d = glam::DVec2::from(w.direction_xz).normalize_or_zero();
+        u.direction[i] = [d.x as f32, d.y as f32, 0.0, 0.0];
+    }
+    u
+}
+
+/// Rest positions of the surface grid round the camera, snapped to the
+/// spacing so the grid does not swim as the camera moves.
+fn surface_grid(camera: Vec3) -> (Vec<[f32; 2]>, Vec<u32>) {
+    let n = (2.0 * SURFACE_HALF_EXTENT_M / SURFACE_SPACING_M) as u32;
+    let x0 = (camera.x / SURFACE_SPACING_M).round() * SURFACE_SPACING_M - SURFACE_HALF_EXTENT_M;
+    let z0 = (camera.z / SURFACE_SPACING_M).round() * SURFACE_SPACING_M - SURFACE_HALF_EXTENT_M;
+    let mut vertices = Vec::with_capacity(((n + 1) * (n + 1)) as usize);
+    for j in 0..=n {
+        for i in 0..=n {
+            vertices.push([
+                x0 + i as f32 * SURFACE_SPACING_M,
+                z0 + j as f32 * SURFACE_SPACING_M,
+            ]);
+        }
+    }
+    let mut indices = Vec::with_capacity((n * n * 6) as usize);
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i;
+            indices.extend_from_slice(&[a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2]);
+        }
+    }
+    (vertices, indices)
 }

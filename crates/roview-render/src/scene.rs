@@ -1,7 +1,7 @@
 //! The plain scene description the renderer draws: no rapier, no sim.
 
 use glam::Vec3;
-use roview_ocean::WaterOptics;
+use roview_ocean::{GerstnerSwell, WaterOptics};
 
 /// Surface kinds of the PBR-lite model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,6 +85,10 @@ pub struct RenderScene {
     pub water: WaterOptics,
     /// Sea level, world y, m.
     pub sea_level_y: f32,
+    /// The swell: the ocean crate's height field, drawn as the surface.
+    pub swell: GerstnerSwell,
+    /// Simulation time of the frame, s (the swell's phase).
+    pub time_s: f64,
     /// Surface daylight irradiance (relative; 1 is a bright overcast day).
     pub daylight: f32,
     /// The flood lamp, when the lights are on.
@@ -108,6 +112,8 @@ impl RenderScene {
             meshes: Vec::new(),
             water: WaterOptics::from_visibility(visibility_m),
             sea_level_y: 0.0,
+            swell: GerstnerSwell::default(),
+            time_s: 0.0,
             daylight: 1.0,
             lamp: None,
             fouling_lof: 0,

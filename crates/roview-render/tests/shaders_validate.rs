@@ -1,5 +1,6 @@
 //! Every WGSL file in `shaders/` parses and validates with naga, so a
-//! broken shader fails a plain `cargo test` without any GPU.
+//! broken shader fails a plain `cargo test` without any GPU. Pass files
+//! are validated as the renderer builds them: with `common.wgsl` first.
 
 #[test]
 fn every_shader_parses_and_validates() {
@@ -10,7 +11,13 @@ fn every_shader_parses_and_validates() {
         if path.extension().is_none_or(|e| e != "wgsl") {
             continue;
         }
-        let text = std::fs::read_to_string(&path).unwrap();
+        let own = std::fs::read_to_string(&path).unwrap();
+        let common = std::fs::read_to_string(dir.join("common.wgsl")).unwrap();
+        let text = if path.file_name().is_some_and(|n| n == "common.wgsl") {
+            own
+        } else {
+            format!("{common}\n{own}")
+        };
         let module = naga::front::wgsl::parse_str(&text)
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&text)));
         naga::valid::Validator::new(

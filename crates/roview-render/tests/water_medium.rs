@@ -89,7 +89,14 @@ fn the_range_view_measures_the_view_ray() {
     let frame = r.render(&scene, SIZE, SIZE).unwrap();
     let centre = frame.range_m[(SIZE / 2 * SIZE + SIZE / 2) as usize];
     assert!((centre - 6.0).abs() < 0.05, "range at the centre {centre}");
-    assert_eq!(frame.range_m[0], 0.0, "nothing hit: 0");
+    // Looking down past the target there is nothing (no seabed here): 0.
+    assert_eq!(
+        frame.range_m[((SIZE - 1) * SIZE) as usize],
+        0.0,
+        "nothing hit: 0"
+    );
+    // Looking up, the sea surface 5 m above.
+    assert!(frame.range_m[0] > 5.0);
     let cm = frame.to_range_cm();
     assert!((cm[(SIZE / 2 * SIZE + SIZE / 2) as usize] as i32 - 600).abs() <= 5);
 }
