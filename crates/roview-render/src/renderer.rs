@@ -188,19 +188,6 @@ impl Renderer {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SURFACE_WGSL}").into()),
         });
-        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
         let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -211,6 +198,10 @@ impl Renderer {
             },
             count: None,
         };
+        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[uniform_entry(0)],
+        });
         let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("surface"),
             entries: &[uniform_entry(0), uniform_entry(1)],
@@ -227,75 +218,31 @@ impl Renderer {
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("scene"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+        let pipeline = mesh_pipeline(
+            &device,
+            "scene",
+            &layout,
+            &module,
+            ("vs_main", "fs_main"),
+            wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
             },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         let rest = wgpu::vertex_attr_array![0 => Float32x2];
-        let surface_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("surface"),
-            layout: Some(&surface_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &surface_module,
-                entry_point: Some("vs_surface"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: 8,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &rest,
-                })],
+        let surface_pipeline = mesh_pipeline(
+            &device,
+            "surface",
+            &surface_pipeline_layout,
+            &surface_module,
+            ("vs_surface", "fs_surface"),
+            wgpu::VertexBufferLayout {
+                array_stride: 8,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &rest,
             },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &surface_module,
-                entry_point: Some("fs_surface"),
-                compilation_options: Default::default(),
-                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         Ok(Self {
             device,
             queue,
@@ -526,11 +473,13 @@ impl Renderer {
                 pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..*n, 0, 0..1);
             }
-            pass.set_pipeline(&self.surface_pipeline);
-            pass.set_bind_group(0, &surface_bind, &[]);
-            pass.set_vertex_buffer(0, grid_vb.slice(..));
-            pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
+            if scene.surface {
+                pass.set_pipeline(&self.surface_pipeline);
+                pass.set_bind_group(0, &surface_bind, &[]);
+                pass.set_vertex_buffer(0, grid_vb.slice(..));
+                pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
+            }
         }
         let read =
             |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, bytes_per_px: u32| {
@@ -652,4 +601,45 @@ fn surface_grid(camera: Vec3) -> (Vec<[f32; 2]>, Vec<u32>) {
         }
     }
     (vertices, indices)
+}
+
+/// A depth-tested pipeline drawing into the radiance and range targets.
+fn mesh_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    (vs, fs): (&str, &str),
+    buffer: wgpu::VertexBufferLayout<'_>,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            compilation_options: Default::default(),
+            buffers: &[Some(buffer)],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            compilation_options: Default::default(),
+            targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

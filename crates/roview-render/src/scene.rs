@@ -89,6 +89,8 @@ pub struct RenderScene {
     pub swell: GerstnerSwell,
     /// Simulation time of the frame, s (the swell's phase).
     pub time_s: f64,
+    /// Draw the sea surface.
+    pub surface: bool,
     /// Surface daylight irradiance (relative; 1 is a bright overcast day).
     pub daylight: f32,
     /// The flood lamp, when the lights are on.
@@ -114,6 +116,7 @@ impl RenderScene {
             sea_level_y: 0.0,
             swell: GerstnerSwell::default(),
             time_s: 0.0,
+            surface: true,
             daylight: 1.0,
             lamp: None,
             fouling_lof: 0,
