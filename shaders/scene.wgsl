@@ -37,6 +37,34 @@ fn growth(world: vec3<f32>, niche: f32) -> f32 {
     return clamp(n + 0.35 * niche + 0.15 * below - 0.2, 0.0, 1.0);
 }
 
+// Roughness of each material for the GGX lobe.
+fn roughness_of(material: f32) -> f32 {
+    let m = u32(material + 0.5);
+    if (m == 0u) { return 0.45; }   // painted steel
+    if (m == 4u) { return 0.3; }    // fittings
+    if (m == 3u) { return 0.7; }    // rubber
+    if (m == 6u) { return 0.5; }    // paint
+    return 0.95;                    // concrete, sand, the black target
+}
+
+// PBR-lite specular: GGX distribution, Smith–Schlick visibility, Schlick
+// Fresnel with a dielectric F0 of 0.04 (Walter et al. 2007; Karis 2013).
+fn ggx(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, roughness: f32) -> f32 {
+    let h = normalize(v + l + vec3<f32>(0.0, 1e-6, 0.0));
+    // Clamped: rounding can push these past 1, and pow of a negative is NaN.
+    let nh = clamp(dot(n, h), 0.0, 1.0);
+    let nv = max(dot(n, v), 1e-3);
+    let nl = max(dot(n, l), 0.0);
+    let a = roughness * roughness;
+    let a2 = a * a;
+    let base = max(nh * nh * (a2 - 1.0) + 1.0, 1e-6);
+    let d = a2 / (3.14159265 * base * base);
+    let k = (roughness + 1.0) * (roughness + 1.0) / 8.0;
+    let g = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
+    let f = 0.04 + 0.96 * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
+    return d * g * f / (4.0 * nv * max(nl, 1e-3)) * nl;
+}
+
 fn albedo_of(material: f32, world: vec3<f32>) -> vec3<f32> {
     let m = u32(material + 0.5);
     if (m == 0u) {
@@ -86,7 +114,10 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let depth = max(sea - v.world.y, 0.0);
     let daylight = frame.veil.w * exp(-frame.diffuse.rgb * depth);
     let sky = 0.35 + 0.65 * max(n.y, 0.0);
-    var lit = albedo * daylight * sky;
+    let rough = roughness_of(material);
+    // The calibration target is a perfect black body: no specular either.
+    let specular = select(1.0, 0.0, u32(material + 0.5) == 5u);
+    var lit = albedo * daylight * sky + daylight * (0.3 * specular) * ggx(n, view_dir, vec3<f32>(0.0, 1.0, 0.0), rough);
 
     // The flood lamp: a cone with inverse-square falloff, attenuated on its
     // way out to the surface.
@@ -96,7 +127,8 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         let l = to_lamp / max(d, 1e-4);
         let cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-l, frame.lamp_axis.xyz));
         let lambert = max(dot(n, l), 0.0);
-        lit += albedo * frame.lamp_position.w * cone * lambert * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
+        let reaching = frame.lamp_position.w * cone * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
+        lit += reaching * (albedo * lambert + vec3<f32>(specular * ggx(n, view_dir, l, rough)));
     }
 
     // The water between the surface point and the camera: all of the ray

@@ -76,6 +76,8 @@ pub fn scene_of(
     let mut scene = RenderScene::open_water(scenario.visibility_m);
     scene.swell = sim.config().ocean.swell.clone();
     scene.time_s = sim.time_s();
+    scene.snow = scenario.render.snow;
+    scene.current_mps = sim.config().ocean.current.velocity_mps(0.0).as_vec3();
     scene.fouling_lof = scenario.fouling_lof;
     scene.view = match view {
         ViewKind::Final => View::Final,
@@ -127,11 +129,13 @@ pub fn scene_of(
         }
     };
     if scenario.render.lights {
+        // A 40° flood bright enough to light plating a few metres off in
+        // murky water, as the pilot's working light.
         scene.lamp = Some(Lamp {
             position: fpv,
             axis: forward,
             half_angle_deg: 40.0,
-            intensity: 4.0,
+            intensity: 15.0,
         });
     }
     Ok(scene)

@@ -1,6 +1,7 @@
 //! The wgpu device, the scene pipeline and offscreen capture with readback.
 
 use glam::Vec3;
+use roview_ocean::WaterOptics;
 use wgpu::util::DeviceExt;
 
 use crate::scene::{RenderScene, View};
@@ -11,6 +12,23 @@ pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
 pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
 /// The sea surface pass (`shaders/surface.wgsl`).
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+/// The marine snow pass (`shaders/snow.wgsl`).
+pub const SNOW_WGSL: &str = include_str!("../../../shaders/snow.wgsl");
+
+/// Half-size of the box of marine snow round the camera, m.
+const SNOW_BOX_HALF_M: f32 = 4.0;
+/// Specks in that box in the clearest water; turbid water holds up to
+/// seven times as many.
+const SNOW_SPECKS_CLEAR: u32 = 1500;
+/// Radius of a speck, m (0.5–1.5× this).
+const SNOW_SPECK_RADIUS_M: f32 = 0.004;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct SnowUniform {
+    drift: [f32; 4],
+    size: [f32; 4],
+}
 
 /// Half-extent of the drawn sea surface round the camera, m, and its grid
 /// spacing: 0.5 m keeps the triangles within a millimetre of the analytic
@@ -152,6 +170,7 @@ pub struct Renderer {
     bind_layout: wgpu::BindGroupLayout,
     surface_pipeline: wgpu::RenderPipeline,
     surface_layout: wgpu::BindGroupLayout,
+    snow_pipeline: wgpu::RenderPipeline,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
 }
@@ -183,6 +202,10 @@ impl Renderer {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SCENE_WGSL}").into()),
+        });
+        let snow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("snow.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SNOW_WGSL}").into()),
         });
         let surface_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
@@ -224,11 +247,11 @@ impl Renderer {
             &layout,
             &module,
             ("vs_main", "fs_main"),
-            wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<Vertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
-            },
+            })],
         );
         let rest = wgpu::vertex_attr_array![0 => Float32x2];
         let surface_pipeline = mesh_pipeline(
@@ -237,11 +260,20 @@ impl Renderer {
             &surface_pipeline_layout,
             &surface_module,
             ("vs_surface", "fs_surface"),
-            wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: 8,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &rest,
-            },
+            })],
+        );
+        // The snow pass shares the surface pass's two-uniform layout.
+        let snow_pipeline = mesh_pipeline(
+            &device,
+            "snow",
+            &surface_pipeline_layout,
+            &snow_module,
+            ("vs_snow", "fs_snow"),
+            &[],
         );
         Ok(Self {
             device,
@@ -250,6 +282,7 @@ impl Renderer {
             bind_layout,
             surface_pipeline,
             surface_layout,
+            snow_pipeline,
             adapter_name,
         })
     }
@@ -412,6 +445,36 @@ impl Renderer {
             usage: wgpu::BufferUsages::INDEX,
         });
 
+        // Marine snow: denser as the water turns murky.
+        let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
+            / (WaterOptics::RANGE_M.1 - WaterOptics::RANGE_M.0))
+            .clamp(0.0, 1.0) as f32;
+        let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
+        let drift = scene.current_mps * scene.time_s as f32;
+        let snow = SnowUniform {
+            drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
+            size: [SNOW_SPECK_RADIUS_M, 0.0, 0.0, 0.0],
+        };
+        let sbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("snow"),
+            contents: bytemuck::bytes_of(&snow),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let snow_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("snow"),
+            layout: &self.surface_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: ubuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: sbuf.as_entire_binding(),
+                },
+            ],
+        });
+
         let underwater = scene.camera.position.y < scene.sea_level_y;
         let background = if scene.view == View::Final && underwater {
             wgpu::Color {
@@ -479,6 +542,11 @@ impl Renderer {
                 pass.set_vertex_buffer(0, grid_vb.slice(..));
                 pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
+            }
+            if scene.snow && scene.view == View::Final && underwater {
+                pass.set_pipeline(&self.snow_pipeline);
+                pass.set_bind_group(0, &snow_bind, &[]);
+                pass.draw(0..6, 0..specks);
             }
         }
         let read =
@@ -610,7 +678,7 @@ fn mesh_pipeline(
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     (vs, fs): (&str, &str),
-    buffer: wgpu::VertexBufferLayout<'_>,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -619,7 +687,7 @@ fn mesh_pipeline(
             module,
             entry_point: Some(vs),
             compilation_options: Default::default(),
-            buffers: &[Some(buffer)],
+            buffers,
         },
         primitive: wgpu::PrimitiveState {
             cull_mode: None,

@@ -91,6 +91,10 @@ pub struct RenderScene {
     pub time_s: f64,
     /// Draw the sea surface.
     pub surface: bool,
+    /// Draw marine snow (off in calibration scenes).
+    pub snow: bool,
+    /// The water's drift velocity for the snow (the current), world, m/s.
+    pub current_mps: Vec3,
     /// Surface daylight irradiance (relative; 1 is a bright overcast day).
     pub daylight: f32,
     /// The flood lamp, when the lights are on.
@@ -117,6 +121,8 @@ impl RenderScene {
             swell: GerstnerSwell::default(),
             time_s: 0.0,
             surface: true,
+            snow: false,
+            current_mps: Vec3::ZERO,
             daylight: 1.0,
             lamp: None,
             fouling_lof: 0,

@@ -124,6 +124,8 @@ pub struct Scenario {
 pub struct RenderSettings {
     /// The vehicle's lamps on (default true).
     pub lights: bool,
+    /// Marine snow drawn (default true).
+    pub snow: bool,
 }
 
 // --- the file as written -------------------------------------------------
@@ -153,6 +155,7 @@ struct RawScenario {
 #[serde(deny_unknown_fields)]
 struct RawRender {
     lights: Option<bool>,
+    snow: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -538,6 +541,7 @@ impl Scenario {
             },
             render: RenderSettings {
                 lights: raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true),
+                snow: raw.render.as_ref().and_then(|r| r.snow).unwrap_or(true),
             },
         })
     }
