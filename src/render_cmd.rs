@@ -77,6 +77,7 @@ pub fn scene_of(
     scene.swell = sim.config().ocean.swell.clone();
     scene.time_s = sim.time_s();
     scene.snow = scenario.render.snow;
+    scene.post = scenario.render.post;
     scene.current_mps = sim.config().ocean.current.velocity_mps(0.0).as_vec3();
     scene.fouling_lof = scenario.fouling_lof;
     scene.view = match view {
@@ -151,14 +152,20 @@ pub fn run(args: &RenderArgs) -> Result<(), HeadlessError> {
         .render(&scene, w, h)
         .map_err(|e| HeadlessError::Render(e.to_string()))?;
     let result = match args.view {
-        ViewKind::Final => write_png(
-            &args.out,
-            w,
-            h,
-            png::ColorType::Rgba,
-            png::BitDepth::Eight,
-            &frame.to_srgb8(3.0),
-        ),
+        ViewKind::Final => {
+            let pixels = frame
+                .display
+                .clone()
+                .unwrap_or_else(|| frame.to_srgb8(scene.exposure));
+            write_png(
+                &args.out,
+                w,
+                h,
+                png::ColorType::Rgba,
+                png::BitDepth::Eight,
+                &pixels,
+            )
+        }
         ViewKind::FoulingMask => write_png(
             &args.out,
             w,

@@ -12,6 +12,22 @@ pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
 pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
 /// The sea surface pass (`shaders/surface.wgsl`).
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+/// The post pass (`shaders/post.wgsl`, standalone).
+pub const POST_WGSL: &str = include_str!("../../../shaders/post.wgsl");
+/// Display format the post pass writes.
+const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Post defaults: a slight blur, faint grain, a soft vignette, the full grade.
+const POST_BLUR: f32 = 0.25;
+const POST_GRAIN: f32 = 0.02;
+const POST_VIGNETTE: f32 = 0.35;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct PostUniform {
+    params: [f32; 4],
+    extra: [f32; 4],
+}
+
 /// The marine snow pass (`shaders/snow.wgsl`).
 pub const SNOW_WGSL: &str = include_str!("../../../shaders/snow.wgsl");
 
@@ -72,6 +88,9 @@ pub struct Frame {
     pub radiance: Vec<[f32; 4]>,
     /// Range of the view ray to the first surface, m (0 where nothing).
     pub range_m: Vec<f32>,
+    /// The post-processed display image, 8-bit sRGB RGBA, when the scene
+    /// asked for post.
+    pub display: Option<Vec<u8>>,
 }
 
 impl Frame {
@@ -171,6 +190,8 @@ pub struct Renderer {
     surface_pipeline: wgpu::RenderPipeline,
     surface_layout: wgpu::BindGroupLayout,
     snow_pipeline: wgpu::RenderPipeline,
+    post_pipeline: wgpu::RenderPipeline,
+    post_layout: wgpu::BindGroupLayout,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
 }
@@ -202,6 +223,10 @@ impl Renderer {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SCENE_WGSL}").into()),
+        });
+        let post_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("post.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(POST_WGSL.into()),
         });
         let snow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("snow.wgsl"),
@@ -266,6 +291,48 @@ impl Renderer {
                 attributes: &rest,
             })],
         );
+        let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("post"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                uniform_entry(1),
+            ],
+        });
+        let post_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("post"),
+            bind_group_layouts: &[Some(&post_layout)],
+            immediate_size: 0,
+        });
+        let post_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("post"),
+            layout: Some(&post_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &post_module,
+                entry_point: Some("vs_post"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &post_module,
+                entry_point: Some("fs_post"),
+                compilation_options: Default::default(),
+                targets: &[Some(DISPLAY_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         // The snow pass shares the surface pass's two-uniform layout.
         let snow_pipeline = mesh_pipeline(
             &device,
@@ -283,6 +350,8 @@ impl Renderer {
             surface_pipeline,
             surface_layout,
             snow_pipeline,
+            post_pipeline,
+            post_layout,
             adapter_name,
         })
     }
@@ -377,7 +446,7 @@ impl Renderer {
             })
         };
         let copy = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        let radiance = target(RADIANCE_FORMAT, copy);
+        let radiance = target(RADIANCE_FORMAT, copy | wgpu::TextureUsages::TEXTURE_BINDING);
         let range = target(RANGE_FORMAT, copy);
         let depth = target(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let views = [&radiance, &range, &depth].map(|t| t.create_view(&Default::default()));
@@ -572,6 +641,56 @@ impl Renderer {
                 );
                 (buffer, row)
             };
+        // Post: the final view through the GPU post pass to 8-bit colour.
+        let post = (scene.post && scene.view == View::Final).then(|| {
+            let display = target(DISPLAY_FORMAT, copy);
+            let uniform = PostUniform {
+                params: [scene.exposure, POST_BLUR, POST_GRAIN, POST_VIGNETTE],
+                extra: [(scene.time_s.fract() * 97.0) as f32, 1.0, 0.0, 0.0],
+            };
+            let pbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("post"),
+                contents: bytemuck::bytes_of(&uniform),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("post"),
+                layout: &self.post_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&views[0]),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: pbuf.as_entire_binding(),
+                    },
+                ],
+            });
+            let view = display.create_view(&Default::default());
+            {
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("post"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                pass.set_pipeline(&self.post_pipeline);
+                pass.set_bind_group(0, &bind, &[]);
+                pass.draw(0..3, 0..1);
+            }
+            read(&mut encoder, &display, 4)
+        });
         let (rad_buf, rad_row) = read(&mut encoder, &radiance, 16);
         let (range_buf, range_row) = read(&mut encoder, &range, 4);
         self.queue.submit([encoder.finish()]);
@@ -603,6 +722,28 @@ impl Renderer {
             };
         let rad = fetch(&rad_buf, rad_row, 16)?;
         let range_m = fetch(&range_buf, range_row, 4)?;
+        let display = match &post {
+            None => None,
+            Some((buffer, row)) => {
+                let slice = buffer.slice(..);
+                slice.map_async(wgpu::MapMode::Read, |_| {});
+                device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: None,
+                        timeout: None,
+                    })
+                    .map_err(|e| RenderError::Readback(e.to_string()))?;
+                let data = slice
+                    .get_mapped_range()
+                    .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
+                let mut out = Vec::with_capacity((width * height * 4) as usize);
+                for y in 0..height {
+                    let start = (y * row) as usize;
+                    out.extend_from_slice(&data[start..start + (width * 4) as usize]);
+                }
+                Some(out)
+            }
+        };
         Ok(Frame {
             width,
             height,
@@ -611,6 +752,7 @@ impl Renderer {
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect(),
             range_m,
+            display,
         })
     }
 }

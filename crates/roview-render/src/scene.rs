@@ -93,6 +93,12 @@ pub struct RenderScene {
     pub surface: bool,
     /// Draw marine snow (off in calibration scenes).
     pub snow: bool,
+    /// Post-process the final view on the GPU (exposure, grade, blur,
+    /// grain, vignette) into 8-bit display colour; off in calibration
+    /// scenes, which read the linear radiance.
+    pub post: bool,
+    /// Exposure applied before tone mapping.
+    pub exposure: f32,
     /// The water's drift velocity for the snow (the current), world, m/s.
     pub current_mps: Vec3,
     /// Surface daylight irradiance (relative; 1 is a bright overcast day).
@@ -122,6 +128,8 @@ impl RenderScene {
             time_s: 0.0,
             surface: true,
             snow: false,
+            post: false,
+            exposure: 3.0,
             current_mps: Vec3::ZERO,
             daylight: 1.0,
             lamp: None,

@@ -13,7 +13,10 @@ fn every_shader_parses_and_validates() {
         }
         let own = std::fs::read_to_string(&path).unwrap();
         let common = std::fs::read_to_string(dir.join("common.wgsl")).unwrap();
-        let text = if path.file_name().is_some_and(|n| n == "common.wgsl") {
+        // Passes that say they stand alone are validated alone.
+        let standalone =
+            path.file_name().is_some_and(|n| n == "common.wgsl") || own.contains("Standalone");
+        let text = if standalone {
             own
         } else {
             format!("{common}\n{own}")

@@ -126,6 +126,8 @@ pub struct RenderSettings {
     pub lights: bool,
     /// Marine snow drawn (default true).
     pub snow: bool,
+    /// Post-processing: exposure, grade, blur, grain, vignette (default true).
+    pub post: bool,
 }
 
 // --- the file as written -------------------------------------------------
@@ -156,6 +158,7 @@ struct RawScenario {
 struct RawRender {
     lights: Option<bool>,
     snow: Option<bool>,
+    post: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -542,6 +545,7 @@ impl Scenario {
             render: RenderSettings {
                 lights: raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true),
                 snow: raw.render.as_ref().and_then(|r| r.snow).unwrap_or(true),
+                post: raw.render.as_ref().and_then(|r| r.post).unwrap_or(true),
             },
         })
     }

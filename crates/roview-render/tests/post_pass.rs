@@ -1,0 +1,53 @@
+//! The post pass turns linear radiance into display colour: it is off in
+//! calibration scenes, and on it darkens the corners (vignette) and adds
+//! zero-mean grain to a flat field of water, deterministically per frame.
+
+use roview_render::{RenderScene, Renderer};
+
+fn luma(p: &[u8]) -> f32 {
+    0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32
+}
+
+#[test]
+fn post_vignettes_grains_and_is_repeatable() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (96u32, 64u32);
+    let mut scene = RenderScene::open_water(15.0);
+    // Look down at open water: a flat field (no surface in view).
+    scene.camera.forward = glam::Vec3::new(0.0, -1.0, -0.2);
+    assert!(
+        r.render(&scene, w, h).unwrap().display.is_none(),
+        "off by default in calibration scenes"
+    );
+    scene.post = true;
+    let a = r.render(&scene, w, h).unwrap();
+    let b = r.render(&scene, w, h).unwrap();
+    let img = a.display.clone().expect("post writes the display image");
+    assert_eq!(Some(&img), b.display.as_ref(), "same frame, same grain");
+    let px = |x: u32, y: u32| &img[((y * w + x) * 4) as usize..((y * w + x) * 4 + 4) as usize];
+    let mean = |x0: u32, y0: u32| {
+        let mut s = 0.0;
+        for y in y0..y0 + 8 {
+            for x in x0..x0 + 8 {
+                s += luma(px(x, y));
+            }
+        }
+        s / 64.0
+    };
+    let centre = mean(w / 2 - 4, h / 2 - 4);
+    let corner = mean(0, 0);
+    assert!(
+        corner < centre - 2.0,
+        "vignette: corner {corner} vs centre {centre}"
+    );
+    let values: Vec<f32> = (0..8)
+        .flat_map(|y| (0..8).map(move |x| (x, y)))
+        .map(|(x, y)| luma(px(w / 2 - 4 + x, h / 2 - 4 + y)))
+        .collect();
+    let m = values.iter().sum::<f32>() / values.len() as f32;
+    let var = values.iter().map(|v| (v - m).powi(2)).sum::<f32>() / values.len() as f32;
+    assert!(var > 0.5, "grain: variance {var}");
+    scene.time_s = 1.37;
+    let c = r.render(&scene, w, h).unwrap().display.unwrap();
+    assert_ne!(c, img, "the grain moves from frame to frame");
+}
