@@ -3,6 +3,8 @@
 
 struct Frame {
     view_proj: mat4x4<f32>,
+    // Clip to world, for passes that draw rays rather than meshes.
+    inv_view_proj: mat4x4<f32>,
     // xyz camera position (world), w: view mode (0 final, 1 fouling mask, 2 range).
     camera: vec4<f32>,
     // rgb beam attenuation c (1/m), w: sea level y.
@@ -15,7 +17,8 @@ struct Frame {
     lamp_position: vec4<f32>,
     // xyz lamp axis, w: cosine of the flood's half angle.
     lamp_axis: vec4<f32>,
-    // x: macrofouling threshold (above 1: none), y: slime (0 or 1), zw: unused.
+    // x: macrofouling threshold (above 1: none), y: slime (0 or 1),
+    // zw: viewport width and height, px.
     fouling: vec4<f32>,
 };
 

@@ -5,6 +5,55 @@
 // Writes linear radiance and the range; `view_mode` selects the tool views.
 // Prepended with common.wgsl.
 
+// The two side accent lamps with their shadow maps, and the in-water
+// beam quality (group 1: the scene pass only).
+struct SideLamp {
+    view_proj: mat4x4<f32>,
+    // xyz position, w intensity (0: off).
+    position: vec4<f32>,
+    // xyz axis, w cosine of the half angle.
+    axis: vec4<f32>,
+};
+
+struct Lamps {
+    side: array<SideLamp, 2>,
+    // x: beam ray-march steps (0: no beams), y: shadow texel size,
+    // z: PCF radius in texels, w: shadows on (0 or 1).
+    quality: vec4<f32>,
+    // rgb: the water's scattering coefficient b (1/m), for the beams.
+    scattering: vec4<f32>,
+};
+
+@group(1) @binding(0) var<uniform> lamps: Lamps;
+@group(1) @binding(1) var shadow_maps: texture_depth_2d_array;
+@group(1) @binding(2) var shadow_sampler: sampler_comparison;
+
+// Fraction of a side lamp's light reaching p: its cone times the shadow
+// map's filtered visibility (PCF over a square of texels).
+fn side_visibility(i: u32, p: vec3<f32>) -> f32 {
+    let lamp = lamps.side[i];
+    if (lamp.position.w <= 0.0) { return 0.0; }
+    let to_p = normalize(p - lamp.position.xyz);
+    let cone = smoothstep(lamp.axis.w, lamp.axis.w + 0.05, dot(to_p, lamp.axis.xyz));
+    if (cone <= 0.0) { return 0.0; }
+    if (lamps.quality.w < 0.5) { return cone; }
+    let clip = lamp.view_proj * vec4<f32>(p, 1.0);
+    let ndc = clip.xyz / clip.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (clip.w <= 0.0 || any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) { return cone; }
+    let r = i32(lamps.quality.z);
+    var lit = 0.0;
+    var count = 0.0;
+    for (var dy = -r; dy <= r; dy = dy + 1) {
+        for (var dx = -r; dx <= r; dx = dx + 1) {
+            let o = vec2<f32>(f32(dx), f32(dy)) * lamps.quality.y;
+            lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + o, i, ndc.z - 0.0015);
+            count += 1.0;
+        }
+    }
+    return cone * lit / count;
+}
+
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -131,12 +180,81 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         lit += reaching * (albedo * lambert + vec3<f32>(specular * ggx(n, view_dir, l, rough)));
     }
 
+    // The side accents: narrower, shadowed.
+    {
+        for (var i = 0u; i < 2u; i = i + 1u) {
+            let lamp = lamps.side[i];
+            let to_lamp = lamp.position.xyz - v.world;
+            let d = length(to_lamp);
+            let l = to_lamp / max(d, 1e-4);
+            let vis = side_visibility(i, v.world);
+            let reaching = lamp.position.w * vis * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
+            lit += reaching * (albedo * max(dot(n, l), 0.0) + vec3<f32>(specular * ggx(n, view_dir, l, rough)));
+        }
+    }
+
     // The water between the surface point and the camera: all of the ray
     // when either end is under water (the surface itself is not drawn yet,
     // so above-water geometry seen from below stays behind the medium).
     let wet_ray = underwater || frame.camera.y < sea;
-    let color = select(lit, medium(lit, range), wet_ray);
+    var color = select(lit, medium(lit, range), wet_ray);
+    if (wet_ray) {
+        color += beams(view_dir, range);
+    }
     out.radiance = vec4<f32>(color, 1.0);
     out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
+    return out;
+}
+
+// In turbid water the beams show: single scattering of each lamp's light
+// along the view ray inside its cone (isotropic phase 1/4π), attenuated
+// out to the sample and back to the camera, over the first 20 m.
+fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
+    let steps = u32(lamps.quality.x);
+    if (steps == 0u || frame.diffuse.w < 0.5) {
+        return vec3<f32>(0.0);
+    }
+    let march = min(range, 20.0);
+    let dt = march / f32(steps);
+    let b = lamps.scattering.rgb;
+    var beam = vec3<f32>(0.0);
+    for (var k = 0u; k < steps; k = k + 1u) {
+        let t = (f32(k) + 0.5) * dt;
+        let p = frame.camera.xyz - view_dir * t;
+        let to_flood = frame.lamp_position.xyz - p;
+        let df = length(to_flood);
+        let flood_cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-to_flood / max(df, 1e-4), frame.lamp_axis.xyz));
+        var source = frame.lamp_position.w * flood_cone * exp(-frame.attenuation.rgb * df) / max(df * df, 0.04);
+        for (var i = 0u; i < 2u; i = i + 1u) {
+            let ds = length(lamps.side[i].position.xyz - p);
+            source += lamps.side[i].position.w * side_visibility(i, p) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.04);
+        }
+        beam += b * source * (1.0 / 12.566) * exp(-frame.attenuation.rgb * t) * dt;
+    }
+    return beam;
+}
+
+// The open water behind everything: a screen triangle at the far plane,
+// the veiling light plus the beams along rays that hit nothing.
+@vertex
+fn vs_backdrop(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(p * 2.0 - 1.0, 1.0, 1.0);
+}
+
+@fragment
+fn fs_backdrop(@builtin(position) frag: vec4<f32>) -> FragmentOut {
+    var out: FragmentOut;
+    out.range = vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    let mode = u32(frame.camera.w + 0.5);
+    if (mode != 0u || frame.camera.y >= frame.attenuation.w) {
+        out.radiance = vec4<f32>(0.0, 0.0, 0.0, 0.0);
+        discard;
+    }
+    let size = vec2<f32>(f32(frame.fouling.z), f32(frame.fouling.w));
+    let ndc = vec2<f32>(frag.x / size.x * 2.0 - 1.0, 1.0 - frag.y / size.y * 2.0);
+    let far = frame.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
+    let dir = normalize(far.xyz / far.w - frame.camera.xyz);
+    out.radiance = vec4<f32>(frame.veil.rgb + beams(-dir, 1e4), 1.0);
     return out;
 }

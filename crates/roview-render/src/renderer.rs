@@ -12,6 +12,25 @@ pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
 pub const SCENE_WGSL: &str = include_str!("../../../shaders/scene.wgsl");
 /// The sea surface pass (`shaders/surface.wgsl`).
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+/// The side lamps' shadow pass (`shaders/shadow.wgsl`, standalone).
+pub const SHADOW_WGSL: &str = include_str!("../../../shaders/shadow.wgsl");
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct SideLampUniform {
+    view_proj: [[f32; 4]; 4],
+    position: [f32; 4],
+    axis: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct LampsUniform {
+    side: [SideLampUniform; 2],
+    quality: [f32; 4],
+    scattering: [f32; 4],
+}
+
 /// The post pass (`shaders/post.wgsl`, standalone).
 pub const POST_WGSL: &str = include_str!("../../../shaders/post.wgsl");
 /// Display format the post pass writes.
@@ -143,6 +162,7 @@ impl Frame {
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct FrameUniform {
     view_proj: [[f32; 4]; 4],
+    inv_view_proj: [[f32; 4]; 4],
     camera: [f32; 4],
     attenuation: [f32; 4],
     veil: [f32; 4],
@@ -190,8 +210,13 @@ pub struct Renderer {
     surface_pipeline: wgpu::RenderPipeline,
     surface_layout: wgpu::BindGroupLayout,
     snow_pipeline: wgpu::RenderPipeline,
+    backdrop_pipeline: wgpu::RenderPipeline,
     post_pipeline: wgpu::RenderPipeline,
     post_layout: wgpu::BindGroupLayout,
+    lamps_layout: wgpu::BindGroupLayout,
+    shadow_pipeline: wgpu::RenderPipeline,
+    shadow_view_layout: wgpu::BindGroupLayout,
+    shadow_sampler: wgpu::Sampler,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
 }
@@ -260,9 +285,84 @@ impl Renderer {
                 bind_group_layouts: &[Some(&surface_layout)],
                 immediate_size: 0,
             });
+        let lamps_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lamps"),
+            entries: &[
+                uniform_entry(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
+        });
+        let shadow_view_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("shadow view"),
+                entries: &[uniform_entry(0)],
+            });
+        let shadow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadow.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SHADOW_WGSL.into()),
+        });
+        let shadow_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow"),
+                bind_group_layouts: &[Some(&shadow_view_layout)],
+                immediate_size: 0,
+            });
+        let position_only = [wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x3,
+            offset: 0,
+            shader_location: 0,
+        }];
+        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow"),
+            layout: Some(&shadow_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shadow_module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &position_only,
+                })],
+            },
+            primitive: Default::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
-            bind_group_layouts: &[Some(&bind_layout)],
+            bind_group_layouts: &[Some(&bind_layout), Some(&lamps_layout)],
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
@@ -278,6 +378,34 @@ impl Renderer {
                 attributes: &attributes,
             })],
         );
+        let backdrop_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("backdrop"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_backdrop"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            // Only where nothing nearer was drawn.
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_backdrop"),
+                compilation_options: Default::default(),
+                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let rest = wgpu::vertex_attr_array![0 => Float32x2];
         let surface_pipeline = mesh_pipeline(
             &device,
@@ -350,13 +478,19 @@ impl Renderer {
             surface_pipeline,
             surface_layout,
             snow_pipeline,
+            backdrop_pipeline,
             post_pipeline,
             post_layout,
+            lamps_layout,
+            shadow_pipeline,
+            shadow_view_layout,
+            shadow_sampler,
             adapter_name,
         })
     }
 
-    fn uniform(scene: &RenderScene, aspect: f32) -> FrameUniform {
+    fn uniform(scene: &RenderScene, width: u32, height: u32) -> FrameUniform {
+        let aspect = width as f32 / height as f32;
         let c = &scene.camera;
         let view = glam::camera::rh::view::look_to_mat4(c.position, c.forward.normalize(), c.up);
         // Depth 0..1 (wgpu's clip convention, as DirectX's).
@@ -389,8 +523,15 @@ impl Renderer {
             ),
             None => ([0.0; 4], [0.0, 0.0, -1.0, 1.0], 0.0),
         };
+        let lamps_on = if lamps_on > 0.0 || !scene.side_lamps.is_empty() {
+            1.0
+        } else {
+            0.0
+        };
+        let view_proj = proj * view;
         FrameUniform {
-            view_proj: (proj * view).to_cols_array_2d(),
+            view_proj: view_proj.to_cols_array_2d(),
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
             camera: [c.position.x, c.position.y, c.position.z, mode],
             attenuation: [att[0], att[1], att[2], scene.sea_level_y],
             veil: [veil[0], veil[1], veil[2], scene.daylight],
@@ -400,8 +541,8 @@ impl Renderer {
             fouling: [
                 macrofouling_threshold(scene.fouling_lof),
                 if scene.fouling_lof >= 1 { 1.0 } else { 0.0 },
-                0.0,
-                0.0,
+                width as f32,
+                height as f32,
             ],
         }
     }
@@ -414,7 +555,7 @@ impl Renderer {
         height: u32,
     ) -> Result<Frame, RenderError> {
         let device = &self.device;
-        let uniform = Self::uniform(scene, width as f32 / height as f32);
+        let uniform = Self::uniform(scene, width, height);
         let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("frame"),
             contents: bytemuck::bytes_of(&uniform),
@@ -563,6 +704,7 @@ impl Renderer {
             wgpu::Color::BLACK
         };
         let mut encoder = device.create_command_encoder(&Default::default());
+        let lamps_bind = self.shadow_passes(&mut encoder, scene, &meshes);
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -600,6 +742,7 @@ impl Renderer {
             });
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &bind, &[]);
+            pass.set_bind_group(1, &lamps_bind, &[]);
             for (vb, ib, n) in &meshes {
                 pass.set_vertex_buffer(0, vb.slice(..));
                 pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
@@ -612,6 +755,10 @@ impl Renderer {
                 pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
             }
+            pass.set_pipeline(&self.backdrop_pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.set_bind_group(1, &lamps_bind, &[]);
+            pass.draw(0..3, 0..1);
             if scene.snow && scene.view == View::Final && underwater {
                 pass.set_pipeline(&self.snow_pipeline);
                 pass.set_bind_group(0, &snow_bind, &[]);
@@ -753,6 +900,178 @@ impl Renderer {
                 .collect(),
             range_m,
             display,
+        })
+    }
+}
+
+impl Renderer {
+    /// Renders each side lamp's shadow map and returns the scene pass's
+    /// lamp bind group (a 1×1 cleared map when there is nothing to shadow).
+    fn shadow_passes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &RenderScene,
+        meshes: &[(wgpu::Buffer, wgpu::Buffer, u32)],
+    ) -> wgpu::BindGroup {
+        let device = &self.device;
+        let (steps, map_size, pcf) = scene.quality.settings();
+        let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
+        let shadows = scene.shadows && !scene.side_lamps.is_empty();
+        let size = if shadows { map_size } else { 1 };
+        let maps = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow maps"),
+            size: wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let mut uniform = LampsUniform {
+            side: [SideLampUniform {
+                view_proj: glam::Mat4::IDENTITY.to_cols_array_2d(),
+                position: [0.0; 4],
+                axis: [0.0, 0.0, -1.0, 1.0],
+            }; 2],
+            quality: [
+                if lit { steps as f32 } else { 0.0 },
+                1.0 / size as f32,
+                pcf as f32,
+                if shadows { 1.0 } else { 0.0 },
+            ],
+            scattering: {
+                let b = scene.water.scattering_rgb;
+                [b[0] as f32, b[1] as f32, b[2] as f32, 0.0]
+            },
+        };
+        for (i, lamp) in scene.side_lamps.iter().take(2).enumerate() {
+            let axis = lamp.axis.normalize();
+            let up = if axis.y.abs() > 0.95 {
+                Vec3::X
+            } else {
+                Vec3::Y
+            };
+            let view = glam::camera::rh::view::look_to_mat4(lamp.position, axis, up);
+            let fov = (2.0 * lamp.half_angle_deg + 10.0).min(170.0).to_radians();
+            let proj = glam::camera::rh::proj::directx::perspective(fov, 1.0, 0.05, 80.0);
+            let view_proj = proj * view;
+            uniform.side[i] = SideLampUniform {
+                view_proj: view_proj.to_cols_array_2d(),
+                position: [
+                    lamp.position.x,
+                    lamp.position.y,
+                    lamp.position.z,
+                    lamp.intensity,
+                ],
+                axis: [
+                    axis.x,
+                    axis.y,
+                    axis.z,
+                    lamp.half_angle_deg.to_radians().cos(),
+                ],
+            };
+            if !shadows {
+                continue;
+            }
+            let vbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("shadow view"),
+                contents: bytemuck::cast_slice(&view_proj.to_cols_array()),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let vbind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadow view"),
+                layout: &self.shadow_view_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: vbuf.as_entire_binding(),
+                }],
+            });
+            let layer = maps.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: i as u32,
+                array_layer_count: Some(1),
+                ..Default::default()
+            });
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &layer,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.shadow_pipeline);
+            pass.set_bind_group(0, &vbind, &[]);
+            for (vb, ib, n) in meshes {
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*n, 0, 0..1);
+            }
+        }
+        if !shadows {
+            // Clear both layers so the bound map is defined.
+            for i in 0..2u32 {
+                let layer = maps.create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: i,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
+                encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("shadow clear"),
+                    color_attachments: &[],
+                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                        view: &layer,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Store,
+                        }),
+                        stencil_ops: None,
+                    }),
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+            }
+        }
+        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("lamps"),
+            contents: bytemuck::bytes_of(&uniform),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let array_view = maps.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lamps"),
+            layout: &self.lamps_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: ubuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&array_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.shadow_sampler),
+                },
+            ],
         })
     }
 }

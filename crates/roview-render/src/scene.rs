@@ -63,6 +63,28 @@ pub struct Lamp {
     pub intensity: f32,
 }
 
+/// Quality presets, for lower-end machines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quality {
+    /// No in-water beams, 256² shadow maps without filtering.
+    Low,
+    /// Beams in 8 steps, 512² shadow maps, 3×3 PCF.
+    Medium,
+    /// Beams in 16 steps, 1024² shadow maps, 5×5 PCF.
+    High,
+}
+
+impl Quality {
+    /// (beam steps, shadow map size, PCF radius in texels).
+    pub fn settings(self) -> (u32, u32, u32) {
+        match self {
+            Self::Low => (0, 256, 0),
+            Self::Medium => (8, 512, 1),
+            Self::High => (16, 1024, 2),
+        }
+    }
+}
+
 /// Which image to produce.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum View {
@@ -105,6 +127,12 @@ pub struct RenderScene {
     pub daylight: f32,
     /// The flood lamp, when the lights are on.
     pub lamp: Option<Lamp>,
+    /// The two narrower side accents (shadowed), when the lights are on.
+    pub side_lamps: Vec<Lamp>,
+    /// Side-lamp shadows.
+    pub shadows: bool,
+    /// Quality preset.
+    pub quality: Quality,
     /// Level of Fouling, 0–5.
     pub fouling_lof: u8,
     /// Which view.
@@ -133,6 +161,9 @@ impl RenderScene {
             current_mps: Vec3::ZERO,
             daylight: 1.0,
             lamp: None,
+            side_lamps: Vec::new(),
+            shadows: true,
+            quality: Quality::Medium,
             fouling_lof: 0,
             view: View::Final,
         }

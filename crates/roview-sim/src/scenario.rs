@@ -128,6 +128,10 @@ pub struct RenderSettings {
     pub snow: bool,
     /// Post-processing: exposure, grade, blur, grain, vignette (default true).
     pub post: bool,
+    /// Side-lamp shadows (default true).
+    pub shadows: bool,
+    /// `low`, `medium` or `high` (default medium).
+    pub quality: String,
 }
 
 // --- the file as written -------------------------------------------------
@@ -159,6 +163,8 @@ struct RawRender {
     lights: Option<bool>,
     snow: Option<bool>,
     post: Option<bool>,
+    shadows: Option<bool>,
+    quality: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -546,6 +552,14 @@ impl Scenario {
                 lights: raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true),
                 snow: raw.render.as_ref().and_then(|r| r.snow).unwrap_or(true),
                 post: raw.render.as_ref().and_then(|r| r.post).unwrap_or(true),
+                shadows: raw.render.as_ref().and_then(|r| r.shadows).unwrap_or(true),
+                quality: match raw.render.as_ref().and_then(|r| r.quality.as_ref()) {
+                    None => "medium".into(),
+                    Some(q) if ["low", "medium", "high"].contains(&q.get_ref().as_str()) => {
+                        q.get_ref().clone()
+                    }
+                    Some(q) => return Err(src.error(q, "quality must be low, medium or high")),
+                },
             },
         })
     }
