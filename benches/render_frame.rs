@@ -1,7 +1,9 @@
 //! Frame time of the renderer on the adapter at hand (lavapipe on the
-//! 2-core reference machine), for the configurations built so far: the
-//! scene pass through the water medium, + the sea surface, + the flood
-//! lamp, at 960×540 and 1920×1080, in 15 m and 5 m visibility. Each figure
+//! 2-core reference machine) for the paper's cumulative configurations as
+//! far as they exist: the scene through the water medium, + the sea
+//! surface, + marine snow, + post, + the lamp rig with shadows and beams
+//! (medium, then low and high presets), at 960×540 and 1920×1080, in 15 m
+//! and 5 m visibility. Each figure
 //! is the whole offscreen frame with its readback (what the stream and the
 //! snapshots pay). Issue 5 targets: full configuration at 960×540 ≥ 20 fps
 //! (medium) on lavapipe; ≥ 144 fps at 1920×1080 (high) on a real GPU.
@@ -12,7 +14,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use roview_ocean::{Ocean, SeaPreset};
-use roview_render::{Camera, Lamp, RenderScene, Renderer, harbour_meshes};
+use roview_render::{Camera, Lamp, Quality, RenderScene, Renderer, harbour_meshes};
 use roview_vessel::{Harbour, Vessel};
 
 fn scene(visibility_m: f64) -> RenderScene {
@@ -50,25 +52,41 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1));
     for (w, h) in [(960u32, 540u32), (1920, 1080)] {
         for visibility in [15.0, 5.0] {
+            // The paper's cumulative configurations, as far as they exist.
             let mut s = scene(visibility);
             s.surface = false;
-            s.lamp = None;
-            group.bench_function(format!("{w}x{h}/V{visibility}/scene_and_medium"), |b| {
-                b.iter(|| renderer.render(black_box(&s), w, h).map(|f| f.width))
-            });
+            let mut run = |label: &str, s: &RenderScene| {
+                group.bench_function(format!("{w}x{h}/V{visibility}/{label}"), |b| b.iter(|| renderer.render(black_box(s), w, h).map(|f| f.width)));
+            };
+            run("1_baseline_scene_through_medium", &s);
             s.surface = true;
-            group.bench_function(format!("{w}x{h}/V{visibility}/plus_surface"), |b| {
-                b.iter(|| renderer.render(black_box(&s), w, h).map(|f| f.width))
-            });
+            run("2_plus_surface", &s);
+            s.snow = true;
+            run("3_plus_marine_snow", &s);
+            s.post = true;
+            run("4_plus_post", &s);
+            let eye = s.camera.position;
+            let fwd = s.camera.forward.normalize();
+            let right = fwd.cross(Vec3::Y).normalize();
             s.lamp = Some(Lamp {
-                position: s.camera.position,
-                axis: s.camera.forward,
+                position: eye,
+                axis: fwd,
                 half_angle_deg: 40.0,
-                intensity: 4.0,
+                intensity: 15.0,
             });
-            group.bench_function(format!("{w}x{h}/V{visibility}/plus_lamp"), |b| {
-                b.iter(|| renderer.render(black_box(&s), w, h).map(|f| f.width))
-            });
+            s.side_lamps = [-1.0f32, 1.0]
+                .map(|k| Lamp {
+                    position: eye + right * 0.2 * k,
+                    axis: fwd,
+                    half_angle_deg: 22.0,
+                    intensity: 10.0,
+                })
+                .to_vec();
+            run("5_full_lamps_shadows_beams_medium", &s);
+            s.quality = Quality::Low;
+            run("6_full_low_preset", &s);
+            s.quality = Quality::High;
+            run("7_full_high_preset", &s);
         }
     }
     group.finish();
