@@ -56,7 +56,9 @@ fn bench(c: &mut Criterion) {
             let mut s = scene(visibility);
             s.surface = false;
             let mut run = |label: &str, s: &RenderScene| {
-                group.bench_function(format!("{w}x{h}/V{visibility}/{label}"), |b| b.iter(|| renderer.render(black_box(s), w, h).map(|f| f.width)));
+                group.bench_function(format!("{w}x{h}/V{visibility}/{label}"), |b| {
+                    b.iter(|| renderer.render(black_box(s), w, h).map(|f| f.width))
+                });
             };
             run("1_baseline_scene_through_medium", &s);
             s.surface = true;

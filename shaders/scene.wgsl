@@ -25,6 +25,11 @@ struct Lamps {
 };
 
 @group(1) @binding(0) var<uniform> lamps: Lamps;
+
+// Pipeline constant: false compiles a variant without the lamp rig and the
+// beams, for scenes with the lights off (software rasterisers pay for code
+// they branch round).
+override LIT: bool = true;
 @group(1) @binding(1) var shadow_maps: texture_depth_2d_array;
 @group(1) @binding(2) var shadow_sampler: sampler_comparison;
 
@@ -170,7 +175,7 @@ fn fs_main(v: VertexOut) -> FragmentOut {
 
     // The flood lamp: a cone with inverse-square falloff, attenuated on its
     // way out to the surface.
-    if (frame.diffuse.w > 0.5) {
+    if (LIT && frame.diffuse.w > 0.5) {
         let to_lamp = frame.lamp_position.xyz - v.world;
         let d = length(to_lamp);
         let l = to_lamp / max(d, 1e-4);
@@ -181,7 +186,7 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     }
 
     // The side accents: narrower, shadowed.
-    {
+    if (LIT) {
         for (var i = 0u; i < 2u; i = i + 1u) {
             let lamp = lamps.side[i];
             let to_lamp = lamp.position.xyz - v.world;
@@ -198,7 +203,7 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     // so above-water geometry seen from below stays behind the medium).
     let wet_ray = underwater || frame.camera.y < sea;
     var color = select(lit, medium(lit, range), wet_ray);
-    if (wet_ray) {
+    if (LIT && wet_ray) {
         color += beams(view_dir, range);
     }
     out.radiance = vec4<f32>(color, 1.0);
@@ -255,6 +260,10 @@ fn fs_backdrop(@builtin(position) frag: vec4<f32>) -> FragmentOut {
     let ndc = vec2<f32>(frag.x / size.x * 2.0 - 1.0, 1.0 - frag.y / size.y * 2.0);
     let far = frame.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
     let dir = normalize(far.xyz / far.w - frame.camera.xyz);
-    out.radiance = vec4<f32>(frame.veil.rgb + beams(-dir, 1e4), 1.0);
+    var beam = vec3<f32>(0.0);
+    if (LIT) {
+        beam = beams(-dir, 1e4);
+    }
+    out.radiance = vec4<f32>(frame.veil.rgb + beam, 1.0);
     return out;
 }

@@ -206,11 +206,13 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     pipeline: wgpu::RenderPipeline,
+    unlit_pipeline: wgpu::RenderPipeline,
     bind_layout: wgpu::BindGroupLayout,
     surface_pipeline: wgpu::RenderPipeline,
     surface_layout: wgpu::BindGroupLayout,
     snow_pipeline: wgpu::RenderPipeline,
     backdrop_pipeline: wgpu::RenderPipeline,
+    unlit_backdrop_pipeline: wgpu::RenderPipeline,
     post_pipeline: wgpu::RenderPipeline,
     post_layout: wgpu::BindGroupLayout,
     lamps_layout: wgpu::BindGroupLayout,
@@ -377,35 +379,59 @@ impl Renderer {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
             })],
+            &[],
         );
-        let backdrop_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("backdrop"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_backdrop"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            // Only where nothing nearer was drawn.
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_backdrop"),
-                compilation_options: Default::default(),
-                targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let unlit_pipeline = mesh_pipeline(
+            &device,
+            "scene (lights off)",
+            &layout,
+            &module,
+            ("vs_main", "fs_main"),
+            &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+            &[("LIT", 0.0)],
+        );
+        let backdrop = |constants: &[(&str, f64)]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("backdrop"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_backdrop"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..Default::default()
+                    },
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                // Only where nothing nearer was drawn.
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_backdrop"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..Default::default()
+                    },
+                    targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let backdrop_pipeline = backdrop(&[]);
+        let unlit_backdrop_pipeline = backdrop(&[("LIT", 0.0)]);
         let rest = wgpu::vertex_attr_array![0 => Float32x2];
         let surface_pipeline = mesh_pipeline(
             &device,
@@ -418,6 +444,7 @@ impl Renderer {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &rest,
             })],
+            &[],
         );
         let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post"),
@@ -469,16 +496,19 @@ impl Renderer {
             &snow_module,
             ("vs_snow", "fs_snow"),
             &[],
+            &[],
         );
         Ok(Self {
             device,
             queue,
             pipeline,
+            unlit_pipeline,
             bind_layout,
             surface_pipeline,
             surface_layout,
             snow_pipeline,
             backdrop_pipeline,
+            unlit_backdrop_pipeline,
             post_pipeline,
             post_layout,
             lamps_layout,
@@ -740,7 +770,12 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
+            let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
+            pass.set_pipeline(if lit {
+                &self.pipeline
+            } else {
+                &self.unlit_pipeline
+            });
             pass.set_bind_group(0, &bind, &[]);
             pass.set_bind_group(1, &lamps_bind, &[]);
             for (vb, ib, n) in &meshes {
@@ -755,7 +790,11 @@ impl Renderer {
                 pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
             }
-            pass.set_pipeline(&self.backdrop_pipeline);
+            pass.set_pipeline(if lit {
+                &self.backdrop_pipeline
+            } else {
+                &self.unlit_backdrop_pipeline
+            });
             pass.set_bind_group(0, &bind, &[]);
             pass.set_bind_group(1, &lamps_bind, &[]);
             pass.draw(0..3, 0..1);
@@ -1140,14 +1179,19 @@ fn mesh_pipeline(
     module: &wgpu::ShaderModule,
     (vs, fs): (&str, &str),
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
+    let options = || wgpu::PipelineCompilationOptions {
+        constants,
+        ..Default::default()
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vs),
-            compilation_options: Default::default(),
+            compilation_options: options(),
             buffers,
         },
         primitive: wgpu::PrimitiveState {
@@ -1165,7 +1209,7 @@ fn mesh_pipeline(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(fs),
-            compilation_options: Default::default(),
+            compilation_options: options(),
             targets: &[Some(RADIANCE_FORMAT.into()), Some(RANGE_FORMAT.into())],
         }),
         multiview_mask: None,
