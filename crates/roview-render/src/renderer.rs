@@ -586,11 +586,12 @@ impl Renderer {
     ) -> Result<Frame, RenderError> {
         let device = &self.device;
         let uniform = Self::uniform(scene, width, height);
-        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("frame"),
-            contents: bytemuck::bytes_of(&uniform),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let ubuf = upload(
+            device,
+            Some("frame"),
+            bytemuck::bytes_of(&uniform),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
             layout: &self.bind_layout,
@@ -638,52 +639,44 @@ impl Renderer {
                     })
                     .collect();
                 let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
-                let vb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: None,
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                });
-                let ib = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: None,
-                    contents: bytemuck::cast_slice(&indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                });
+                let vb = upload(
+                    device,
+                    None,
+                    bytemuck::cast_slice(&vertices),
+                    wgpu::BufferUsages::VERTEX,
+                );
+                let ib = upload(
+                    device,
+                    None,
+                    bytemuck::cast_slice(&indices),
+                    wgpu::BufferUsages::INDEX,
+                );
                 (vb, ib, indices.len() as u32)
             })
             .collect();
 
         // The sea surface: a rest grid round the camera, displaced on the GPU.
         let waves = waves_uniform(scene);
-        let wbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("waves"),
-            contents: bytemuck::bytes_of(&waves),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let surface_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("surface"),
-            layout: &self.surface_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: ubuf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wbuf.as_entire_binding(),
-                },
-            ],
-        });
+        let wbuf = upload(
+            device,
+            Some("waves"),
+            bytemuck::bytes_of(&waves),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let surface_bind = self.frame_and(&ubuf, &wbuf, "surface");
         let (grid, grid_indices) = surface_grid(scene.camera.position);
-        let grid_vb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("surface grid"),
-            contents: bytemuck::cast_slice(&grid),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let grid_ib = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("surface grid"),
-            contents: bytemuck::cast_slice(&grid_indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let grid_vb = upload(
+            device,
+            Some("surface grid"),
+            bytemuck::cast_slice(&grid),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let grid_ib = upload(
+            device,
+            Some("surface grid"),
+            bytemuck::cast_slice(&grid_indices),
+            wgpu::BufferUsages::INDEX,
+        );
 
         // Marine snow: denser as the water turns murky.
         let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
@@ -695,25 +688,13 @@ impl Renderer {
             drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
             size: [SNOW_SPECK_RADIUS_M, 0.0, 0.0, 0.0],
         };
-        let sbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("snow"),
-            contents: bytemuck::bytes_of(&snow),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let snow_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("snow"),
-            layout: &self.surface_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: ubuf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: sbuf.as_entire_binding(),
-                },
-            ],
-        });
+        let sbuf = upload(
+            device,
+            Some("snow"),
+            bytemuck::bytes_of(&snow),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let snow_bind = self.frame_and(&ubuf, &sbuf, "snow");
 
         let underwater = scene.camera.position.y < scene.sea_level_y;
         let background = if scene.view == View::Final && underwater {
@@ -834,11 +815,12 @@ impl Renderer {
                 params: [scene.exposure, POST_BLUR, POST_GRAIN, POST_VIGNETTE],
                 extra: [(scene.time_s.fract() * 97.0) as f32, 1.0, 0.0, 0.0],
             };
-            let pbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("post"),
-                contents: bytemuck::bytes_of(&uniform),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
+            let pbuf = upload(
+                device,
+                Some("post"),
+                bytemuck::bytes_of(&uniform),
+                wgpu::BufferUsages::UNIFORM,
+            );
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("post"),
                 layout: &self.post_layout,
@@ -883,52 +865,17 @@ impl Renderer {
 
         let fetch =
             |buffer: &wgpu::Buffer, row: u32, px_bytes: u32| -> Result<Vec<f32>, RenderError> {
-                let slice = buffer.slice(..);
-                slice.map_async(wgpu::MapMode::Read, |_| {});
-                device
-                    .poll(wgpu::PollType::Wait {
-                        submission_index: None,
-                        timeout: None,
-                    })
-                    .map_err(|e| RenderError::Readback(e.to_string()))?;
-                let data = slice
-                    .get_mapped_range()
-                    .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
-                let mut out = Vec::with_capacity((width * height * px_bytes / 4) as usize);
-                for y in 0..height {
-                    let start = (y * row) as usize;
-                    let bytes = &data[start..start + (width * px_bytes) as usize];
-                    out.extend(
-                        bytes
-                            .chunks_exact(4)
-                            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-                    );
-                }
-                Ok(out)
+                let bytes = self.read_rows(buffer, row, width * px_bytes, height)?;
+                Ok(bytes
+                    .chunks_exact(4)
+                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                    .collect())
             };
         let rad = fetch(&rad_buf, rad_row, 16)?;
         let range_m = fetch(&range_buf, range_row, 4)?;
         let display = match &post {
             None => None,
-            Some((buffer, row)) => {
-                let slice = buffer.slice(..);
-                slice.map_async(wgpu::MapMode::Read, |_| {});
-                device
-                    .poll(wgpu::PollType::Wait {
-                        submission_index: None,
-                        timeout: None,
-                    })
-                    .map_err(|e| RenderError::Readback(e.to_string()))?;
-                let data = slice
-                    .get_mapped_range()
-                    .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
-                let mut out = Vec::with_capacity((width * height * 4) as usize);
-                for y in 0..height {
-                    let start = (y * row) as usize;
-                    out.extend_from_slice(&data[start..start + (width * 4) as usize]);
-                }
-                Some(out)
-            }
+            Some((buffer, row)) => Some(self.read_rows(buffer, *row, width * 4, height)?),
         };
         Ok(Frame {
             width,
@@ -1036,21 +983,7 @@ impl Renderer {
                 array_layer_count: Some(1),
                 ..Default::default()
             });
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &layer,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = depth_pass(encoder, &layer, "shadow");
             pass.set_pipeline(&self.shadow_pipeline);
             pass.set_bind_group(0, &vbind, &[]);
             for (vb, ib, n) in meshes {
@@ -1068,28 +1001,15 @@ impl Renderer {
                     array_layer_count: Some(1),
                     ..Default::default()
                 });
-                encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("shadow clear"),
-                    color_attachments: &[],
-                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &layer,
-                        depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(1.0),
-                            store: wgpu::StoreOp::Store,
-                        }),
-                        stencil_ops: None,
-                    }),
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
+                depth_pass(encoder, &layer, "shadow clear");
             }
         }
-        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("lamps"),
-            contents: bytemuck::bytes_of(&uniform),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let ubuf = upload(
+            device,
+            Some("lamps"),
+            bytemuck::bytes_of(&uniform),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let array_view = maps.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
@@ -1214,5 +1134,95 @@ fn mesh_pipeline(
         }),
         multiview_mask: None,
         cache: None,
+    })
+}
+
+impl Renderer {
+    /// A bind group of the frame uniform and one more uniform, for the
+    /// passes that share the two-uniform layout (surface, snow).
+    fn frame_and(
+        &self,
+        frame: &wgpu::Buffer,
+        other: &wgpu::Buffer,
+        label: &str,
+    ) -> wgpu::BindGroup {
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout: &self.surface_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: other.as_entire_binding(),
+                },
+            ],
+        })
+    }
+
+    /// Maps a readback buffer and returns its rows without the padding.
+    fn read_rows(
+        &self,
+        buffer: &wgpu::Buffer,
+        row: u32,
+        used: u32,
+        height: u32,
+    ) -> Result<Vec<u8>, RenderError> {
+        let slice = buffer.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
+        let mut out = Vec::with_capacity((used * height) as usize);
+        for y in 0..height {
+            let start = (y * row) as usize;
+            out.extend_from_slice(&data[start..start + used as usize]);
+        }
+        Ok(out)
+    }
+}
+
+/// A buffer initialised with `contents`.
+fn upload(
+    device: &wgpu::Device,
+    label: Option<&str>,
+    contents: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label,
+        contents,
+        usage,
+    })
+}
+
+/// A depth-only render pass that clears `view` to the far plane.
+fn depth_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
     })
 }
