@@ -46,6 +46,26 @@ heave = 0.3
 t_s = 4.0
 "#;
 
+/// Each `(file name, text, ":line:", field)` must exit 2 naming the file,
+/// line and field, without a panic.
+fn assert_refused(dir: &Path, cases: &[(&str, &str, &str, &str)]) {
+    for (name, text, line, field) in cases {
+        let file = scenario(dir, name, text);
+        let o = headless(&file, &dir.join("out"));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("{name}{line}")),
+            "{name}: no file:line in {err}"
+        );
+        assert!(
+            err.contains(&format!("`{field}`")),
+            "{name}: no field {field} in {err}"
+        );
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}
+
 fn headless(scenario: &Path, out: &Path) -> Output {
     roview(&[
         "headless",
@@ -196,21 +216,7 @@ fn bad_scenarios_exit_2_naming_file_line_and_field() {
             "start.position_m",
         ),
     ];
-    for (name, text, line, field) in cases {
-        let file = scenario(dir.path(), name, text);
-        let o = headless(&file, &dir.path().join("out"));
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
-        assert!(
-            err.contains(&format!("{name}{line}")),
-            "{name}: no file:line in {err}"
-        );
-        assert!(
-            err.contains(&format!("`{field}`")),
-            "{name}: no field {field} in {err}"
-        );
-        assert!(!err.contains("panicked"), "{name}: {err}");
-    }
+    assert_refused(dir.path(), &cases);
     let o = headless(&dir.path().join("missing.toml"), &dir.path().join("out"));
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml"));
@@ -382,18 +388,5 @@ fn bad_tether_and_obstacle_sections_name_their_field() {
             "obstacle[0].kind",
         ),
     ];
-    for (name, text, line, field) in cases {
-        let file = scenario(dir.path(), name, text);
-        let o = headless(&file, &dir.path().join("out"));
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
-        assert!(
-            err.contains(&format!("{name}{line}")),
-            "{name}: no file:line in {err}"
-        );
-        assert!(
-            err.contains(&format!("`{field}`")),
-            "{name}: no field {field} in {err}"
-        );
-    }
+    assert_refused(dir.path(), &cases);
 }
