@@ -17,7 +17,8 @@ struct Frame {
     lamp_position: vec4<f32>,
     // xyz lamp axis, w: cosine of the flood's half angle.
     lamp_axis: vec4<f32>,
-    // x: macrofouling threshold (above 1: none), y: slime (0 or 1),
+    // x: macrofouling threshold (above 1: none), y: Level of Fouling 0..5
+    // (slime from 1),
     // zw: viewport width and height, px.
     fouling: vec4<f32>,
 };

@@ -137,6 +137,63 @@ fn albedo_of(material: f32, world: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(0.0, 0.0, 0.0);                          // a black target
 }
 
+struct Fouled {
+    albedo: vec3<f32>,
+    normal: vec3<f32>,
+};
+
+// Distance to the nearest cell centre of a jittered 2D grid (Worley 1996)
+// and that centre, for the barnacle shells.
+fn cells(p: vec2<f32>) -> vec3<f32> {
+    let i = floor(p);
+    var best = vec3<f32>(9.0, 0.0, 0.0);
+    for (var y = -1; y <= 1; y = y + 1) {
+        for (var x = -1; x <= 1; x = x + 1) {
+            let c = i + vec2<f32>(f32(x), f32(y));
+            let centre = c + vec2<f32>(hash3(vec3<f32>(c, 1.0)), hash3(vec3<f32>(c, 7.0)));
+            let d = distance(p, centre);
+            if (d < best.x) { best = vec3<f32>(d, centre); }
+        }
+    }
+    return best;
+}
+
+// What macrofouling looks like at a point (NSTM Ch. 081 as the anchors
+// file groups it): filamentous weed in the lit band under the waterline,
+// turning from green to brown with depth; acorn barnacles below it, shells
+// on a cell pattern with conical relief and a dark aperture; at LoF 5
+// mussels and tunicates over the hard growth (composite). Triplanar: the
+// pattern is laid on the plane facing the surface normal.
+fn fouled_surface(world: vec3<f32>, n: vec3<f32>, depth: f32, lof: f32) -> Fouled {
+    var out: Fouled;
+    let a = abs(n);
+    var uv = world.xy;
+    var tangent = vec3<f32>(1.0, 0.0, 0.0);
+    var bitangent = vec3<f32>(0.0, 1.0, 0.0);
+    if (a.x > a.y && a.x > a.z) { uv = world.zy; tangent = vec3<f32>(0.0, 0.0, 1.0); }
+    else if (a.y > a.z) { uv = world.xz; bitangent = vec3<f32>(0.0, 0.0, 1.0); }
+    let weed = smoothstep(2.5, 0.4, depth) * select(1.0, 0.6, lof >= 3.0);
+    let streak = noise(vec3<f32>(uv.x * 14.0, uv.y * 2.0, 3.0));
+    let weed_colour = mix(vec3<f32>(0.1, 0.2, 0.06), vec3<f32>(0.2, 0.16, 0.07), clamp(depth / 3.0, 0.0, 1.0)) * (0.7 + 0.6 * streak);
+    // Barnacles: shells about 3 cm across.
+    let c = cells(uv * 30.0);
+    let r = clamp(c.x / 0.5, 0.0, 1.0);
+    let shell = mix(vec3<f32>(0.62, 0.6, 0.52), vec3<f32>(0.2, 0.18, 0.16), smoothstep(0.25, 0.0, r));
+    let slope = (uv * 30.0 - c.yz) * 0.8 * (1.0 - r);
+    let relief = normalize(n + tangent * slope.x + bitangent * slope.y);
+    var colour = mix(shell, weed_colour, weed);
+    var normal = normalize(mix(relief, n, weed));
+    if (lof >= 4.5) {
+        // Composite: mussel clumps and pale tunicates over the shells.
+        let clump = noise(world * 3.1);
+        colour = mix(colour, vec3<f32>(0.06, 0.06, 0.09), smoothstep(0.55, 0.7, clump));
+        colour = mix(colour, vec3<f32>(0.7, 0.62, 0.5), smoothstep(0.8, 0.9, noise(world * 7.7)));
+    }
+    out.albedo = colour;
+    out.normal = normal;
+    return out;
+}
+
 @fragment
 fn fs_main(v: VertexOut) -> FragmentOut {
     var out: FragmentOut;
@@ -151,7 +208,7 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let g = growth(v.world, niche);
     let hull = u32(material + 0.5) == 0u || u32(material + 0.5) == 4u;
     let macro_fouled = hull && underwater && g > frame.fouling.x;
-    let slimed = hull && underwater && frame.fouling.y > 0.5;
+    let slimed = hull && underwater && frame.fouling.y >= 0.5;
 
     let mode = u32(frame.camera.w + 0.5);
     if (mode == 1u) {
@@ -161,17 +218,22 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     }
 
     var albedo = albedo_of(material, v.world);
+    var n_shade = n;
     if (slimed) { albedo = mix(albedo, vec3<f32>(0.16, 0.15, 0.07), 0.55); }
-    if (macro_fouled) { albedo = mix(vec3<f32>(0.42, 0.4, 0.33), vec3<f32>(0.12, 0.2, 0.08), noise(v.world * 9.0)); }
+    if (macro_fouled) {
+        let f = fouled_surface(v.world, n, sea - v.world.y, frame.fouling.y);
+        albedo = f.albedo;
+        n_shade = f.normal;
+    }
 
     // Daylight from above, attenuated down to the surface point.
     let depth = max(sea - v.world.y, 0.0);
     let daylight = frame.veil.w * exp(-frame.diffuse.rgb * depth);
-    let sky = 0.35 + 0.65 * max(n.y, 0.0);
+    let sky = 0.35 + 0.65 * max(n_shade.y, 0.0);
     let rough = roughness_of(material);
     // The calibration target is a perfect black body: no specular either.
     let specular = select(1.0, 0.0, u32(material + 0.5) == 5u);
-    var lit = albedo * daylight * sky + daylight * (0.3 * specular) * ggx(n, view_dir, vec3<f32>(0.0, 1.0, 0.0), rough);
+    var lit = albedo * daylight * sky + daylight * (0.3 * specular) * ggx(n_shade, view_dir, vec3<f32>(0.0, 1.0, 0.0), rough);
 
     // The flood lamp: a cone with inverse-square falloff, attenuated on its
     // way out to the surface.
@@ -180,9 +242,9 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         let d = length(to_lamp);
         let l = to_lamp / max(d, 1e-4);
         let cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-l, frame.lamp_axis.xyz));
-        let lambert = max(dot(n, l), 0.0);
+        let lambert = max(dot(n_shade, l), 0.0);
         let reaching = frame.lamp_position.w * cone * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
-        lit += reaching * (albedo * lambert + vec3<f32>(specular * ggx(n, view_dir, l, rough)));
+        lit += reaching * (albedo * lambert + vec3<f32>(specular * ggx(n_shade, view_dir, l, rough)));
     }
 
     // The side accents: narrower, shadowed.
@@ -194,7 +256,7 @@ fn fs_main(v: VertexOut) -> FragmentOut {
             let l = to_lamp / max(d, 1e-4);
             let vis = side_visibility(i, v.world);
             let reaching = lamp.position.w * vis * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
-            lit += reaching * (albedo * max(dot(n, l), 0.0) + vec3<f32>(specular * ggx(n, view_dir, l, rough)));
+            lit += reaching * (albedo * max(dot(n_shade, l), 0.0) + vec3<f32>(specular * ggx(n_shade, view_dir, l, rough)));
         }
     }
 
@@ -219,20 +281,23 @@ fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
     if (steps == 0u || frame.diffuse.w < 0.5) {
         return vec3<f32>(0.0);
     }
-    let march = min(range, 20.0);
-    let dt = march / f32(steps);
+    // From 0.3 m out: the housing and the lamps' own glass sit closer, and
+    // the 1/d² of a lamp at the camera would otherwise swamp the view.
+    let start = min(0.3, range);
+    let march = min(range, 20.0) - start;
+    let dt = max(march, 0.0) / f32(steps);
     let b = lamps.scattering.rgb;
     var beam = vec3<f32>(0.0);
     for (var k = 0u; k < steps; k = k + 1u) {
-        let t = (f32(k) + 0.5) * dt;
+        let t = start + (f32(k) + 0.5) * dt;
         let p = frame.camera.xyz - view_dir * t;
         let to_flood = frame.lamp_position.xyz - p;
         let df = length(to_flood);
         let flood_cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-to_flood / max(df, 1e-4), frame.lamp_axis.xyz));
-        var source = frame.lamp_position.w * flood_cone * exp(-frame.attenuation.rgb * df) / max(df * df, 0.04);
+        var source = frame.lamp_position.w * flood_cone * exp(-frame.attenuation.rgb * df) / max(df * df, 0.25);
         for (var i = 0u; i < 2u; i = i + 1u) {
             let ds = length(lamps.side[i].position.xyz - p);
-            source += lamps.side[i].position.w * side_visibility(i, p) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.04);
+            source += lamps.side[i].position.w * side_visibility(i, p) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.25);
         }
         beam += b * source * (1.0 / 12.566) * exp(-frame.attenuation.rgb * t) * dt;
     }

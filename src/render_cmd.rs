@@ -145,7 +145,7 @@ pub fn scene_of(
             position: fpv,
             axis: forward,
             half_angle_deg: 40.0,
-            intensity: 15.0,
+            intensity: 5.0,
         });
         let right = forward.cross(Vec3::Y).normalize_or_zero();
         scene.side_lamps = [-1.0f32, 1.0]
@@ -153,7 +153,7 @@ pub fn scene_of(
                 position: fpv + right * (0.2 * side),
                 axis: (forward - right * (0.05 * side)).normalize(),
                 half_angle_deg: 22.0,
-                intensity: 10.0,
+                intensity: 3.0,
             })
             .to_vec();
     }

@@ -570,7 +570,7 @@ impl Renderer {
             lamp_axis,
             fouling: [
                 macrofouling_threshold(scene.fouling_lof),
-                if scene.fouling_lof >= 1 { 1.0 } else { 0.0 },
+                scene.fouling_lof as f32,
                 width as f32,
                 height as f32,
             ],
