@@ -221,6 +221,8 @@ pub struct Renderer {
     shadow_sampler: wgpu::Sampler,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
+    /// When the shaders in the source tree were last loaded (debug reload).
+    shaders_loaded_at: Option<std::time::SystemTime>,
 }
 
 impl Renderer {
@@ -247,21 +249,36 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
+        Ok(Self::build(
+            device,
+            queue,
+            adapter_name,
+            &ShaderSources::embedded(),
+        ))
+    }
+
+    /// Builds every layout and pipeline on a device from shader sources.
+    fn build(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter_name: String,
+        src: &ShaderSources,
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SCENE_WGSL}").into()),
+            source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.scene).into()),
         });
         let post_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("post.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(POST_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(src.post.as_str().into()),
         });
         let snow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("snow.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SNOW_WGSL}").into()),
+            source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.snow).into()),
         });
         let surface_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{COMMON_WGSL}\n{SURFACE_WGSL}").into()),
+            source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.surface).into()),
         });
         let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
             binding,
@@ -316,7 +333,7 @@ impl Renderer {
             });
         let shadow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("shadow.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADOW_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(src.shadow.as_str().into()),
         });
         let shadow_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -498,7 +515,7 @@ impl Renderer {
             &[],
             &[],
         );
-        Ok(Self {
+        Self {
             device,
             queue,
             pipeline,
@@ -516,7 +533,8 @@ impl Renderer {
             shadow_view_layout,
             shadow_sampler,
             adapter_name,
-        })
+            shaders_loaded_at: None,
+        }
     }
 
     fn uniform(scene: &RenderScene, width: u32, height: u32) -> FrameUniform {
@@ -1225,4 +1243,98 @@ fn depth_pass<'e>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// The WGSL of every pass, as the renderer compiles it.
+#[derive(Clone, Debug)]
+pub struct ShaderSources {
+    /// `common.wgsl`, prepended to the scene, surface and snow passes.
+    pub common: String,
+    /// `scene.wgsl`.
+    pub scene: String,
+    /// `surface.wgsl`.
+    pub surface: String,
+    /// `snow.wgsl`.
+    pub snow: String,
+    /// `post.wgsl` (standalone).
+    pub post: String,
+    /// `shadow.wgsl` (standalone).
+    pub shadow: String,
+}
+
+impl ShaderSources {
+    /// The sources built into the binary.
+    pub fn embedded() -> Self {
+        Self {
+            common: COMMON_WGSL.into(),
+            scene: SCENE_WGSL.into(),
+            surface: SURFACE_WGSL.into(),
+            snow: SNOW_WGSL.into(),
+            post: POST_WGSL.into(),
+            shadow: SHADOW_WGSL.into(),
+        }
+    }
+
+    /// The sources in a `shaders/` folder.
+    pub fn from_dir(dir: &std::path::Path) -> std::io::Result<Self> {
+        let read = |name: &str| std::fs::read_to_string(dir.join(name));
+        Ok(Self {
+            common: read("common.wgsl")?,
+            scene: read("scene.wgsl")?,
+            surface: read("surface.wgsl")?,
+            snow: read("snow.wgsl")?,
+            post: read("post.wgsl")?,
+            shadow: read("shadow.wgsl")?,
+        })
+    }
+
+    /// The workspace's `shaders/` folder, where debug builds reload from.
+    pub fn source_dir() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders")
+    }
+}
+
+impl Renderer {
+    /// Recompiles every pipeline from the WGSL in `dir`. If any shader or
+    /// pipeline fails to compile, the renderer keeps its last good
+    /// pipelines and returns the error (an edit in progress never takes the
+    /// picture away).
+    pub fn reload_shaders(&mut self, dir: &std::path::Path) -> Result<(), String> {
+        let sources = ShaderSources::from_dir(dir)
+            .map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let candidate = Self::build(
+            self.device.clone(),
+            self.queue.clone(),
+            self.adapter_name.clone(),
+            &sources,
+        );
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(e.to_string());
+        }
+        let stamp = self.shaders_loaded_at;
+        *self = candidate;
+        self.shaders_loaded_at = stamp;
+        Ok(())
+    }
+
+    /// In debug builds, reloads the shaders from the source tree when a
+    /// file there is newer than the last load; the window loop calls it
+    /// each frame. Returns what a reload did, if one was tried. Release
+    /// builds use the embedded sources only and return `None`.
+    pub fn reload_if_changed(&mut self) -> Option<Result<(), String>> {
+        if !cfg!(debug_assertions) {
+            return None;
+        }
+        let dir = ShaderSources::source_dir();
+        let newest = std::fs::read_dir(&dir)
+            .ok()?
+            .filter_map(|e| e.ok()?.metadata().ok()?.modified().ok())
+            .max()?;
+        if self.shaders_loaded_at.is_some_and(|t| newest <= t) {
+            return None;
+        }
+        self.shaders_loaded_at = Some(newest);
+        Some(self.reload_shaders(&dir))
+    }
 }
