@@ -16,6 +16,6 @@ pub mod scene;
 pub use harbour_scene::{flat_seabed, harbour_meshes};
 pub use renderer::{
     COMMON_WGSL, Frame, POST_WGSL, RenderError, Renderer, SCENE_WGSL, SHADOW_WGSL, SNOW_WGSL,
-    SURFACE_WGSL, ShaderSources, macrofouling_threshold,
+    SURFACE_WGSL, ShaderSources, draw_range_m, macrofouling_threshold,
 };
 pub use scene::{Camera, Lamp, Material, Quality, RenderMesh, RenderScene, View, box_render_mesh};

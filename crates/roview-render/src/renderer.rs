@@ -110,6 +110,8 @@ pub struct Frame {
     /// The post-processed display image, 8-bit sRGB RGBA, when the scene
     /// asked for post.
     pub display: Option<Vec<u8>>,
+    /// Meshes drawn (after range-limited culling).
+    pub meshes_drawn: usize,
 }
 
 impl Frame {
@@ -641,10 +643,18 @@ impl Renderer {
         let depth = target(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let views = [&radiance, &range, &depth].map(|t| t.create_view(&Default::default()));
 
+        let range_limit = if scene.camera.position.y < scene.sea_level_y {
+            draw_range_m(&scene.water)
+        } else {
+            f32::INFINITY
+        };
         let meshes: Vec<(wgpu::Buffer, wgpu::Buffer, u32)> = scene
             .meshes
             .iter()
             .filter(|m| !m.triangles.is_empty())
+            // Range-limited drawing: what lies wholly beyond the water's
+            // draw range cannot show, so murkier water draws less.
+            .filter(|m| within_range(m, scene.camera.position, range_limit))
             .map(|m| {
                 let vertices: Vec<Vertex> = (0..m.positions.len())
                     .map(|i| Vertex {
@@ -714,6 +724,7 @@ impl Renderer {
         );
         let snow_bind = self.frame_and(&ubuf, &sbuf, "snow");
 
+        let meshes_drawn = meshes.len();
         let underwater = scene.camera.position.y < scene.sea_level_y;
         let background = if scene.view == View::Final && underwater {
             wgpu::Color {
@@ -904,6 +915,7 @@ impl Renderer {
                 .collect(),
             range_m,
             display,
+            meshes_drawn,
         })
     }
 }
@@ -1337,4 +1349,25 @@ impl Renderer {
         self.shaders_loaded_at = Some(newest);
         Some(self.reload_shaders(&dir))
     }
+}
+
+/// How far anything can be seen under water, m: where a target's contrast
+/// e^(−c r) at green falls under 1/1000 of itself (r = 6.9/c = 1.5 V).
+pub fn draw_range_m(water: &WaterOptics) -> f32 {
+    (1000f64.ln() / water.attenuation_rgb[1]) as f32
+}
+
+/// True when some part of the mesh's bounding sphere is within `range` of
+/// `eye`.
+fn within_range(mesh: &crate::scene::RenderMesh, eye: Vec3, range: f32) -> bool {
+    if !range.is_finite() {
+        return true;
+    }
+    let (lo, hi) = mesh.positions.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let centre = 0.5 * (lo + hi);
+    let radius = 0.5 * lo.distance(hi);
+    eye.distance(centre) - radius <= range
 }

@@ -132,3 +132,50 @@ fn the_flood_lamp_lights_its_cone_and_switches_off() {
         "switching the lamp off darkens its spot"
     );
 }
+
+#[test]
+fn murkier_water_draws_less() {
+    use roview_render::{Camera, draw_range_m, harbour_meshes};
+    let r = renderer();
+    let range = draw_range_m(&roview_ocean::WaterOptics::from_visibility(10.0));
+    assert!((range - 15.0).abs() < 1.0, "draw range 1.5 V: {range}");
+    let mut scene = RenderScene::open_water(10.0);
+    let c = scene.camera.position;
+    scene.meshes = vec![
+        box_render_mesh(
+            c + Vec3::new(0.0, 0.0, -0.8 * range),
+            Vec3::splat(0.2),
+            Material::Concrete,
+        ),
+        box_render_mesh(
+            c + Vec3::new(0.0, 0.0, -1.2 * range),
+            Vec3::splat(0.2),
+            Material::Concrete,
+        ),
+    ];
+    assert_eq!(
+        r.render(&scene, SIZE, SIZE).unwrap().meshes_drawn,
+        1,
+        "the box beyond the range is left out"
+    );
+
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/vessels/supply-vessel.toml");
+    let harbour = roview_vessel::Harbour::new(roview_vessel::Vessel::load(&path).unwrap());
+    let drawn = |v: f64| {
+        let mut s = RenderScene::open_water(v);
+        s.meshes = harbour_meshes(&harbour);
+        s.camera = Camera {
+            position: Vec3::new(-20.0, -3.0, 15.0),
+            forward: Vec3::new(0.3, 0.0, -1.0),
+            up: Vec3::Y,
+            fov_y_deg: 60.0,
+        };
+        r.render(&s, SIZE, SIZE).unwrap().meshes_drawn
+    };
+    let (murky, clear) = (drawn(5.0), drawn(35.0));
+    assert!(
+        murky < clear / 2,
+        "5 m visibility draws {murky} meshes, 35 m {clear}"
+    );
+}
