@@ -83,11 +83,7 @@ impl Harbour {
         ) {
             colliders.push((HarbourPart::Seabed, Pose::IDENTITY, shape));
         }
-        // The renderer gets the seabed in 25 m tiles, so range-limited
-        // drawing can leave out what the murk hides; the collider is whole.
-        for tile in seabed_tiles(&seabed, 25.0) {
-            structures.push((HarbourPart::Seabed, tile));
-        }
+        structures.push((HarbourPart::Seabed, seabed));
 
         let mut add_box =
             |part, centre: Vec3, half: Vec3, structures: &mut Vec<(HarbourPart, Mesh)>| {
@@ -246,27 +242,4 @@ fn seabed_mesh(x_extent: f32, quay_z: f32, berth_m: f32, beam_m: f32) -> Mesh {
         }
     }
     m
-}
-
-/// Splits a seabed mesh into square tiles of about `size_m`, each a mesh of
-/// its own (vertices copied, triangles by their first vertex's tile).
-fn seabed_tiles(mesh: &Mesh, size_m: f32) -> Vec<Mesh> {
-    use std::collections::BTreeMap;
-    let mut tiles: BTreeMap<(i32, i32), (Mesh, BTreeMap<u32, u32>)> = BTreeMap::new();
-    for t in &mesh.triangles {
-        let c = (mesh.positions[t[0] as usize]
-            + mesh.positions[t[1] as usize]
-            + mesh.positions[t[2] as usize])
-            / 3.0;
-        let key = ((c.x / size_m).floor() as i32, (c.z / size_m).floor() as i32);
-        let (tile, remap) = tiles.entry(key).or_default();
-        let mut idx = [0u32; 3];
-        for (k, &v) in t.iter().enumerate() {
-            idx[k] = *remap
-                .entry(v)
-                .or_insert_with(|| tile.vertex(mesh.positions[v as usize], mesh.niche[v as usize]));
-        }
-        tile.triangles.push(idx);
-    }
-    tiles.into_values().map(|(m, _)| m).collect()
 }
