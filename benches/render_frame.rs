@@ -14,7 +14,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use roview_ocean::{Ocean, SeaPreset};
-use roview_render::{Camera, Lamp, Quality, RenderScene, Renderer, harbour_meshes};
+use roview_render::{Camera, Quality, RenderScene, Renderer, harbour_meshes};
 use roview_vessel::{Harbour, Vessel};
 
 fn scene(visibility_m: f64) -> RenderScene {
@@ -67,23 +67,8 @@ fn bench(c: &mut Criterion) {
             run("3_plus_marine_snow", &s);
             s.post = true;
             run("4_plus_post", &s);
-            let eye = s.camera.position;
-            let fwd = s.camera.forward.normalize();
-            let right = fwd.cross(Vec3::Y).normalize();
-            s.lamp = Some(Lamp {
-                position: eye,
-                axis: fwd,
-                half_angle_deg: 40.0,
-                intensity: 15.0,
-            });
-            s.side_lamps = [-1.0f32, 1.0]
-                .map(|k| Lamp {
-                    position: eye + right * 0.2 * k,
-                    axis: fwd,
-                    half_angle_deg: 22.0,
-                    intensity: 10.0,
-                })
-                .to_vec();
+            let (eye, fwd) = (s.camera.position, s.camera.forward);
+            s.mount_lamp_rig(eye, fwd);
             run("5_full_lamps_shadows_beams_medium", &s);
             s.quality = Quality::Low;
             run("6_full_low_preset", &s);

@@ -3,9 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec3};
-use roview_render::{
-    Camera, Lamp, Quality, RenderScene, Renderer, View, flat_seabed, harbour_meshes,
-};
+use roview_render::{Camera, Quality, RenderScene, Renderer, View, flat_seabed, harbour_meshes};
 use roview_sim::{InputLog, Scenario, simulate};
 
 use crate::headless::HeadlessError;
@@ -138,24 +136,7 @@ pub fn scene_of(
         _ => Quality::Medium,
     };
     if scenario.render.lights {
-        // The rig of the paper (4.2): a wide flood for crosshair fill and
-        // two narrower warm side accents 20 cm off the centreline, toed in
-        // slightly, which cast the shadows.
-        scene.lamp = Some(Lamp {
-            position: fpv,
-            axis: forward,
-            half_angle_deg: 40.0,
-            intensity: 5.0,
-        });
-        let right = forward.cross(Vec3::Y).normalize_or_zero();
-        scene.side_lamps = [-1.0f32, 1.0]
-            .map(|side| Lamp {
-                position: fpv + right * (0.2 * side),
-                axis: (forward - right * (0.05 * side)).normalize(),
-                half_angle_deg: 22.0,
-                intensity: 3.0,
-            })
-            .to_vec();
+        scene.mount_lamp_rig(fpv, forward);
     }
     Ok(scene)
 }

@@ -85,6 +85,31 @@ impl Quality {
     }
 }
 
+impl RenderScene {
+    /// Mounts the vehicle's lamp rig (paper section 4.2) at a camera: a
+    /// wide 40° flood for crosshair fill and two narrower 22° warm side
+    /// accents 20 cm off the centreline, toed in slightly, which cast the
+    /// shadows. Intensities are relative to the surface daylight at 1 m.
+    pub fn mount_lamp_rig(&mut self, position: Vec3, forward: Vec3) {
+        let forward = forward.normalize();
+        self.lamp = Some(Lamp {
+            position,
+            axis: forward,
+            half_angle_deg: 40.0,
+            intensity: 5.0,
+        });
+        let right = forward.cross(Vec3::Y).normalize_or_zero();
+        self.side_lamps = [-1.0f32, 1.0]
+            .map(|side| Lamp {
+                position: position + right * (0.2 * side),
+                axis: (forward - right * (0.05 * side)).normalize(),
+                half_angle_deg: 22.0,
+                intensity: 3.0,
+            })
+            .to_vec();
+    }
+}
+
 /// Which image to produce.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum View {

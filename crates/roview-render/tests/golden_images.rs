@@ -8,9 +8,7 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use roview_ocean::{Ocean, SeaPreset};
-use roview_render::{
-    Camera, Lamp, Material, RenderScene, Renderer, box_render_mesh, harbour_meshes,
-};
+use roview_render::{Camera, Material, RenderScene, Renderer, box_render_mesh, harbour_meshes};
 use roview_vessel::{Harbour, Vessel};
 
 const W: u32 = 96;
@@ -57,21 +55,7 @@ fn views() -> Vec<(&'static str, RenderScene)> {
         up: Vec3::Y,
         fov_y_deg: 60.0,
     };
-    lamps.lamp = Some(Lamp {
-        position: eye,
-        axis: fwd,
-        half_angle_deg: 40.0,
-        intensity: 15.0,
-    });
-    let right = fwd.cross(Vec3::Y).normalize();
-    lamps.side_lamps = [-1.0f32, 1.0]
-        .map(|s| Lamp {
-            position: eye + right * 0.2 * s,
-            axis: fwd,
-            half_angle_deg: 22.0,
-            intensity: 10.0,
-        })
-        .to_vec();
+    lamps.mount_lamp_rig(eye, fwd);
     vec![
         ("open-water-target", open),
         ("tug-abeam-lof3", orbit),
