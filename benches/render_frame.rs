@@ -1,20 +1,25 @@
 //! Frame time of the renderer on the adapter at hand (lavapipe on the
-//! 2-core reference machine) for the paper's cumulative configurations as
-//! far as they exist: the scene through the water medium, + the sea
-//! surface, + marine snow, + post, + the lamp rig with shadows and beams
-//! (medium, then low and high presets), at 960×540 and 1920×1080, in 15 m
-//! and 5 m visibility. Each figure
-//! is the whole offscreen frame with its readback (what the stream and the
-//! snapshots pay). Issue 5 targets: full configuration at 960×540 ≥ 20 fps
-//! (medium) on lavapipe; ≥ 144 fps at 1920×1080 (high) on a real GPU.
+//! 2-core reference machine) for the paper's cumulative configurations:
+//! the scene through the water medium; plus the sea surface; plus marine
+//! snow; plus post; plus the lamp rig with its shadows; plus the vehicle
+//! and umbilical; full, with the beams in the water (medium, then the low
+//! and high presets), at 960×540 and 1920×1080, in 15 m and 5 m
+//! visibility. Each figure is the whole offscreen frame on the product's
+//! display path with its readback (what the stream and the snapshots pay);
+//! the GPU's own time from timestamp queries is printed beside it. Issue 5
+//! targets: full configuration at 960×540 ≥ 20 fps (medium) and ≥ 30 fps
+//! (low) on lavapipe; ≥ 144 fps at 1920×1080 (high) on a real GPU.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use roview_ocean::{Ocean, SeaPreset};
-use roview_render::{Camera, Quality, RenderScene, Renderer, harbour_meshes};
+use roview_render::{
+    Camera, Quality, RenderScene, Renderer, UMBILICAL_DRAWN_RADIUS_M, harbour_meshes,
+    umbilical_mesh, vehicle_meshes,
+};
 use roview_vessel::{Harbour, Vessel};
 
 fn scene(visibility_m: f64) -> RenderScene {
@@ -34,6 +39,22 @@ fn scene(visibility_m: f64) -> RenderScene {
         fov_y_deg: 60.0,
     };
     s
+}
+
+/// The vehicle 2 m ahead of the camera and its umbilical hanging in a
+/// catenary back to the quay, 40 nodes as the tether crate keeps them.
+fn add_vehicle_and_umbilical(s: &mut RenderScene) {
+    let vehicle = s.camera.position + s.camera.forward.normalize() * 2.0;
+    s.meshes.extend(vehicle_meshes(vehicle, Quat::IDENTITY));
+    let quay = Vec3::new(-25.0, 1.0, 25.0);
+    let nodes: Vec<Vec3> = (0..=40)
+        .map(|i| {
+            let t = i as f32 / 40.0;
+            quay.lerp(vehicle, t) - Vec3::Y * (4.0 * t * (1.0 - t) * 3.0)
+        })
+        .collect();
+    s.meshes
+        .extend(umbilical_mesh(&nodes, UMBILICAL_DRAWN_RADIUS_M));
 }
 
 fn bench(c: &mut Criterion) {
@@ -56,9 +77,20 @@ fn bench(c: &mut Criterion) {
             let mut s = scene(visibility);
             s.surface = false;
             let mut run = |label: &str, s: &RenderScene| {
-                group.bench_function(format!("{w}x{h}/V{visibility}/{label}"), |b| {
-                    b.iter(|| renderer.render(black_box(s), w, h).map(|f| f.width))
+                let name = format!("{w}x{h}/V{visibility}/{label}");
+                group.bench_function(&name, |b| {
+                    b.iter(|| renderer.render_display(black_box(s), w, h).map(|f| f.width))
                 });
+                // The GPU's own time for the passes (timestamp queries), where
+                // the adapter has them: the median of a few frames.
+                let mut gpu: Vec<f64> = (0..5)
+                    .filter_map(|_| renderer.render_display(s, w, h).ok()?.gpu_ms)
+                    .collect();
+                gpu.sort_by(f64::total_cmp);
+                match gpu.get(gpu.len() / 2) {
+                    Some(ms) => println!("render/{name}/gpu_ms: {ms:.2}"),
+                    None => println!("render/{name}/gpu_ms: n/a (no timestamp queries)"),
+                }
             };
             run("1_baseline_scene_through_medium", &s);
             s.surface = true;
@@ -69,11 +101,16 @@ fn bench(c: &mut Criterion) {
             run("4_plus_post", &s);
             let (eye, fwd) = (s.camera.position, s.camera.forward);
             s.mount_lamp_rig(eye, fwd);
-            run("5_full_lamps_shadows_beams_medium", &s);
+            s.beams = false;
+            run("5_plus_lamps_and_shadows", &s);
+            add_vehicle_and_umbilical(&mut s);
+            run("6_plus_vehicle_and_umbilical", &s);
+            s.beams = true;
+            run("7_full_beams_medium", &s);
             s.quality = Quality::Low;
-            run("6_full_low_preset", &s);
+            run("8_full_low_preset", &s);
             s.quality = Quality::High;
-            run("7_full_high_preset", &s);
+            run("9_full_high_preset", &s);
         }
     }
     group.finish();

@@ -10,7 +10,15 @@ cd "$(dirname "$0")/.."
 # Debian packages the suite uses:
 # - mesa-vulkan-drivers, libvulkan1: lavapipe, the software Vulkan driver
 #   the renderer's tests draw with on machines without a GPU.
-packages=(mesa-vulkan-drivers libvulkan1)
+# - xvfb, xauth and winit's X11 libraries: the window test runs `roview
+#   view` in a virtual X server.
+# - ffmpeg, chromium, chromium-driver: real clients of the instructor's
+#   stream (ffmpeg decodes the MJPEG; Chromium, driven over WebDriver,
+#   shows the viewer page).
+packages=(mesa-vulkan-drivers libvulkan1
+  xvfb xauth libx11-6 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon0
+  libxkbcommon-x11-0 libwayland-client0
+  ffmpeg chromium chromium-driver)
 
 missing=()
 for p in "${packages[@]}"; do

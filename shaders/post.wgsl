@@ -6,12 +6,20 @@
 struct Post {
     // x: exposure, y: blur mix 0..1, z: grain amplitude, w: vignette strength.
     params: vec4<f32>,
-    // x: grain seed (changes per frame), y: grade strength 0..1, zw: unused.
+    // x: grain seed (changes per frame), y: grade strength 0..1,
+    // zw: output size, px (the radiance may be smaller: the quality
+    // preset's render scale, upsampled here bilinearly).
     extra: vec4<f32>,
+    // x: gain of the in-water beams added here (0 where they were already
+    // composited into the radiance, or not drawn); yzw: unused.
+    beams: vec4<f32>,
 };
 
 @group(0) @binding(0) var radiance: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> post: Post;
+@group(0) @binding(2) var radiance_sampler: sampler;
+// The beams at reduced resolution (see scene.wgsl, fs_beams).
+@group(0) @binding(3) var beam_map: texture_2d<f32>;
 
 @vertex
 fn vs_post(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
@@ -20,14 +28,23 @@ fn vs_post(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
 }
 
-fn load(p: vec2<i32>) -> vec3<f32> {
-    let size = vec2<i32>(textureDimensions(radiance));
-    return textureLoad(radiance, clamp(p, vec2<i32>(0), size - 1), 0).rgb;
+fn load(uv: vec2<f32>) -> vec3<f32> {
+    return textureSampleLevel(radiance, radiance_sampler, uv, 0.0).rgb;
 }
 
+// Grain noise in [0, 1) from the pixel and a per-frame seed: an integer
+// hash (PCG, Jarzynski & Olano 2020), cheaper than a sine hash on
+// software rasterisers and free of its banding.
 fn grain_hash(p: vec2<f32>, seed: f32) -> f32 {
-    return fract(sin(dot(p + seed, vec2<f32>(12.9898, 78.233))) * 43758.5453);
+    var v = u32(p.x) + 4096u * u32(p.y) + 16777619u * u32(seed * 1000.0);
+    v = v * 747796405u + 2891336453u;
+    let w = ((v >> ((v >> 28u) + 4u)) ^ v) * 277803737u;
+    return f32((w >> 22u) ^ w) / 4294967296.0;
 }
+
+// Pipeline constant: true when the target is a plain 8-bit format and the
+// shader must encode sRGB itself; sRGB targets encode on store, cheaper.
+override ENCODE_SRGB: bool = true;
 
 fn to_srgb(x: vec3<f32>) -> vec3<f32> {
     let lo = 12.92 * x;
@@ -37,15 +54,24 @@ fn to_srgb(x: vec3<f32>) -> vec3<f32> {
 
 @fragment
 fn fs_post(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(frag.xy);
-    let centre = load(p);
-    var blurred = vec3<f32>(0.0);
-    for (var dy = -1; dy <= 1; dy = dy + 1) {
-        for (var dx = -1; dx <= 1; dx = dx + 1) {
-            blurred += load(p + vec2<i32>(dx, dy));
-        }
+    let size = post.extra.zw;
+    let uv = frag.xy / size;
+    let centre = load(uv);
+    var c = centre;
+    // A tent blur over about a source texel: four bilinear taps at
+    // half-texel diagonals cover the 3×3 neighbourhood. Only where the
+    // scene is drawn at the output's size: the bilinear upsample of a
+    // reduced render scale softens as much already.
+    let native = all(vec2<f32>(textureDimensions(radiance)) >= size);
+    if (post.params.y > 0.0 && native) {
+        let t = 0.5 / vec2<f32>(textureDimensions(radiance));
+        let blurred = 0.25 * (load(uv + vec2<f32>(t.x, t.y)) + load(uv + vec2<f32>(-t.x, t.y))
+            + load(uv + vec2<f32>(t.x, -t.y)) + load(uv + vec2<f32>(-t.x, -t.y)));
+        c = mix(centre, blurred, post.params.y);
     }
-    var c = mix(centre, blurred / 9.0, post.params.y);
+    if (post.beams.x > 0.0) {
+        c += post.beams.x * textureSampleLevel(beam_map, radiance_sampler, uv, 0.0).rgb;
+    }
     // Exposure and Reinhard tone mapping.
     c = c * post.params.x;
     c = c / (1.0 + c);
@@ -55,10 +81,13 @@ fn fs_post(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let graded = mix(vec3<f32>(luma), c, 0.85) * vec3<f32>(0.92, 1.0, 1.04);
     c = mix(c, graded, post.extra.y);
     // Vignette.
-    let size = vec2<f32>(textureDimensions(radiance));
-    let uv = frag.xy / size - 0.5;
-    c *= 1.0 - post.params.w * dot(uv, uv) * 1.6;
+    let off = uv - 0.5;
+    c *= 1.0 - post.params.w * dot(off, off) * 1.6;
     // Film grain, zero-mean.
     c += (grain_hash(frag.xy, post.extra.x) - 0.5) * post.params.z;
-    return vec4<f32>(to_srgb(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+    let out = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    if (ENCODE_SRGB) {
+        return vec4<f32>(to_srgb(out), 1.0);
+    }
+    return vec4<f32>(out, 1.0);
 }

@@ -34,8 +34,11 @@ override LIT: bool = true;
 @group(1) @binding(2) var shadow_sampler: sampler_comparison;
 
 // Fraction of a side lamp's light reaching p: its cone times the shadow
-// map's filtered visibility (PCF over a square of texels).
-fn side_visibility(i: u32, p: vec3<f32>) -> f32 {
+// map's visibility. r = 0: one comparison tap (the low preset's sampler
+// does no filtering: a hard edge); r = 1: four bilinear comparisons at
+// half-texel diagonals, a 3×3 tent; r = 2: nine at one-texel spacing, a
+// 5×5 tent (Bavoil 2008, fewer taps for the same kernel with hardware PCF).
+fn side_visibility(i: u32, p: vec3<f32>, r: i32) -> f32 {
     let lamp = lamps.side[i];
     if (lamp.position.w <= 0.0) { return 0.0; }
     let to_p = normalize(p - lamp.position.xyz);
@@ -46,17 +49,27 @@ fn side_visibility(i: u32, p: vec3<f32>) -> f32 {
     let ndc = clip.xyz / clip.w;
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     if (clip.w <= 0.0 || any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) { return cone; }
-    let r = i32(lamps.quality.z);
+    let depth = ndc.z - 0.0015;
+    let texel = lamps.quality.y;
+    if (r <= 0) {
+        return cone * textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, i, depth);
+    }
+    if (r == 1) {
+        let h = 0.5 * texel;
+        let lit = textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(h, h), i, depth)
+            + textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(-h, h), i, depth)
+            + textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(h, -h), i, depth)
+            + textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(-h, -h), i, depth);
+        return cone * 0.25 * lit;
+    }
     var lit = 0.0;
-    var count = 0.0;
-    for (var dy = -r; dy <= r; dy = dy + 1) {
-        for (var dx = -r; dx <= r; dx = dx + 1) {
-            let o = vec2<f32>(f32(dx), f32(dy)) * lamps.quality.y;
-            lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + o, i, ndc.z - 0.0015);
-            count += 1.0;
+    for (var dy = -1; dy <= 1; dy = dy + 1) {
+        for (var dx = -1; dx <= 1; dx = dx + 1) {
+            let o = vec2<f32>(f32(dx), f32(dy)) * texel;
+            lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + o, i, depth);
         }
     }
-    return cone * lit / count;
+    return cone * lit / 9.0;
 }
 
 struct VertexIn {
@@ -98,6 +111,8 @@ fn roughness_of(material: f32) -> f32 {
     if (m == 4u) { return 0.3; }    // fittings
     if (m == 3u) { return 0.7; }    // rubber
     if (m == 6u) { return 0.5; }    // paint
+    if (m == 7u) { return 0.6; }    // HDPE frame
+    if (m == 8u) { return 0.55; }   // foam and the umbilical jacket
     return 0.95;                    // concrete, sand, the black target
 }
 
@@ -134,6 +149,8 @@ fn albedo_of(material: f32, world: vec3<f32>) -> vec3<f32> {
     if (m == 3u) { return vec3<f32>(0.04, 0.04, 0.04); }      // rubber
     if (m == 4u) { return vec3<f32>(0.55, 0.45, 0.3); }       // bronze and zinc fittings
     if (m == 6u) { return vec3<f32>(0.8, 0.8, 0.78); }        // white paint
+    if (m == 7u) { return vec3<f32>(0.03, 0.03, 0.035); }     // black HDPE
+    if (m == 8u) { return vec3<f32>(0.75, 0.55, 0.05); }      // safety yellow
     return vec3<f32>(0.0, 0.0, 0.0);                          // a black target
 }
 
@@ -235,27 +252,29 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let specular = select(1.0, 0.0, u32(material + 0.5) == 5u);
     var lit = albedo * daylight * sky + daylight * (0.3 * specular) * ggx(n_shade, view_dir, vec3<f32>(0.0, 1.0, 0.0), rough);
 
-    // The flood lamp: a cone with inverse-square falloff, attenuated on its
-    // way out to the surface.
-    if (LIT && frame.diffuse.w > 0.5) {
-        let to_lamp = frame.lamp_position.xyz - v.world;
+    // The lamp rig: the wide flood and the two shadowed side accents, each
+    // a cone with inverse-square falloff, attenuated on the way out. The
+    // three sit within 20 cm of each other while what they light is metres
+    // away, so they share one light direction, path attenuation and
+    // specular lobe (a few degrees off for the side units); each keeps its
+    // own cone and shadow. One lobe instead of three, and nothing at all
+    // outside every cone, is most of the lamps' cost on a software
+    // rasteriser.
+    if (LIT) {
+        let flood_on = frame.lamp_position.w > 0.0;
+        let rig = select(lamps.side[0].position.xyz, frame.lamp_position.xyz, flood_on);
+        let to_lamp = rig - v.world;
         let d = length(to_lamp);
         let l = to_lamp / max(d, 1e-4);
-        let cone = smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-l, frame.lamp_axis.xyz));
-        let lambert = max(dot(n_shade, l), 0.0);
-        let reaching = frame.lamp_position.w * cone * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
-        lit += reaching * (albedo * lambert + vec3<f32>(specular * ggx(n_shade, view_dir, l, rough)));
-    }
-
-    // The side accents: narrower, shadowed.
-    if (LIT) {
+        var power = 0.0;
+        if (flood_on) {
+            power += frame.lamp_position.w * smoothstep(frame.lamp_axis.w, frame.lamp_axis.w + 0.08, dot(-l, frame.lamp_axis.xyz));
+        }
         for (var i = 0u; i < 2u; i = i + 1u) {
-            let lamp = lamps.side[i];
-            let to_lamp = lamp.position.xyz - v.world;
-            let d = length(to_lamp);
-            let l = to_lamp / max(d, 1e-4);
-            let vis = side_visibility(i, v.world);
-            let reaching = lamp.position.w * vis * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
+            power += lamps.side[i].position.w * side_visibility(i, v.world, i32(lamps.quality.z));
+        }
+        if (power > 0.0) {
+            let reaching = power * exp(-frame.attenuation.rgb * d) / max(d * d, 0.04);
             lit += reaching * (albedo * max(dot(n_shade, l), 0.0) + vec3<f32>(specular * ggx(n_shade, view_dir, l, rough)));
         }
     }
@@ -264,10 +283,8 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     // when either end is under water (the surface itself is not drawn yet,
     // so above-water geometry seen from below stays behind the medium).
     let wet_ray = underwater || frame.camera.y < sea;
-    var color = select(lit, medium(lit, range), wet_ray);
-    if (LIT && wet_ray) {
-        color += beams(view_dir, range);
-    }
+    // The beams in the water are added by their own pass (fs_beams).
+    let color = select(lit, medium(lit, range), wet_ray);
     out.radiance = vec4<f32>(color, 1.0);
     out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
     return out;
@@ -275,7 +292,9 @@ fn fs_main(v: VertexOut) -> FragmentOut {
 
 // In turbid water the beams show: single scattering of each lamp's light
 // along the view ray inside its cone (isotropic phase 1/4π), attenuated
-// out to the sample and back to the camera, over the first 20 m.
+// out to the sample and back to the camera, over the first 20 m. The
+// shadow maps are sampled with one bilinear tap per step: the march
+// itself averages along the ray.
 fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
     let steps = u32(lamps.quality.x);
     if (steps == 0u || frame.diffuse.w < 0.5) {
@@ -297,7 +316,7 @@ fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
         var source = frame.lamp_position.w * flood_cone * exp(-frame.attenuation.rgb * df) / max(df * df, 0.25);
         for (var i = 0u; i < 2u; i = i + 1u) {
             let ds = length(lamps.side[i].position.xyz - p);
-            source += lamps.side[i].position.w * side_visibility(i, p) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.25);
+            source += lamps.side[i].position.w * side_visibility(i, p, 0) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.25);
         }
         beam += b * source * (1.0 / 12.566) * exp(-frame.attenuation.rgb * t) * dt;
     }
@@ -305,7 +324,8 @@ fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
 }
 
 // The open water behind everything: a screen triangle at the far plane,
-// the veiling light plus the beams along rays that hit nothing.
+// the veiling light along rays that hit nothing (the beam pass adds the
+// lamps' in-scatter there too).
 @vertex
 fn vs_backdrop(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
@@ -321,14 +341,35 @@ fn fs_backdrop(@builtin(position) frag: vec4<f32>) -> FragmentOut {
         out.radiance = vec4<f32>(0.0, 0.0, 0.0, 0.0);
         discard;
     }
-    let size = vec2<f32>(f32(frame.fouling.z), f32(frame.fouling.w));
-    let ndc = vec2<f32>(frag.x / size.x * 2.0 - 1.0, 1.0 - frag.y / size.y * 2.0);
+    out.radiance = vec4<f32>(frame.veil.rgb, 1.0);
+    return out;
+}
+
+// The beam pass: the in-water beams at a quarter of the width and height (they are
+// smooth; the lamps' 1/d² lies outside the first 0.3 m), marched to each
+// pixel's range from the scene pass, then added to the radiance by
+// fs_composite with a bilinear upsample. Drawn only under water with the
+// lights on and a quality that has beam steps.
+@group(2) @binding(0) var range_map: texture_2d<f32>;
+@group(2) @binding(1) var beam_map: texture_2d<f32>;
+@group(2) @binding(2) var beam_sampler: sampler;
+
+@fragment
+fn fs_beams(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    // lamps.scattering.w: the beam target's divisor of the full size.
+    let full = frag.xy * lamps.scattering.w;
+    let size = vec2<f32>(frame.fouling.z, frame.fouling.w);
+    let texel = clamp(vec2<i32>(full), vec2<i32>(0), vec2<i32>(size) - 1);
+    var range = textureLoad(range_map, texel, 0).r;
+    if (range <= 0.0) { range = 1e4; }
+    let ndc = vec2<f32>(full.x / size.x * 2.0 - 1.0, 1.0 - full.y / size.y * 2.0);
     let far = frame.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
     let dir = normalize(far.xyz / far.w - frame.camera.xyz);
-    var beam = vec3<f32>(0.0);
-    if (LIT) {
-        beam = beams(-dir, 1e4);
-    }
-    out.radiance = vec4<f32>(frame.veil.rgb + beam, 1.0);
-    return out;
+    return vec4<f32>(beams(-dir, range), 0.0);
+}
+
+@fragment
+fn fs_composite(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = frag.xy / vec2<f32>(frame.fouling.z, frame.fouling.w);
+    return vec4<f32>(textureSampleLevel(beam_map, beam_sampler, uv, 0.0).rgb, 0.0);
 }

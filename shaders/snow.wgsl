@@ -32,12 +32,13 @@ fn vs_snow(@builtin(vertex_index) corner: u32, @builtin(instance_index) speck: u
     let rel = box_pos - frame.camera.xyz;
     let wrapped = rel - 2.0 * half * floor((rel + half) / (2.0 * half));
     let centre = frame.camera.xyz + wrapped;
-    // A camera-facing quad from two triangles.
+    // A camera-facing triangle round the speck: at a few millimetres the
+    // specks are a pixel or two wide, where a triangle reads as a quad at
+    // half the vertices (software rasterisers pay per vertex).
     let view_dir = normalize(frame.camera.xyz - centre);
     let right = normalize(cross(vec3<f32>(0.0, 1.0, 0.0), view_dir) + vec3<f32>(1e-4, 0.0, 0.0));
     let up = cross(view_dir, right);
-    let corners = array<vec2<f32>, 6>(vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-                                      vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0));
+    let corners = array<vec2<f32>, 3>(vec2<f32>(-1.7, -1.0), vec2<f32>(1.7, -1.0), vec2<f32>(0.0, 2.0));
     let c = corners[corner];
     let r = snow.size.x * (0.5 + seed.x);
     let world = centre + (right * c.x + up * c.y) * r;

@@ -6,7 +6,8 @@
 // Prepended with common.wgsl.
 
 struct Waves {
-    // x: number of components (up to 4), y: sea level, zw: unused.
+    // x: number of components (up to 4), y: sea level, zw: the rest
+    // grid's origin (x, z), snapped to its spacing round the camera.
     info: vec4<f32>,
     // Per component: amplitude A, wavenumber k, steepness Q, phase now
     // (φ − ω t, reduced on the CPU).
@@ -46,8 +47,8 @@ fn gerstner(x0: vec2<f32>) -> array<vec3<f32>, 2> {
 }
 
 @vertex
-fn vs_surface(@location(0) rest: vec2<f32>) -> SurfaceOut {
-    let g = gerstner(rest);
+fn vs_surface(@location(0) rest_local: vec2<f32>) -> SurfaceOut {
+    let g = gerstner(rest_local + waves.info.zw);
     var out: SurfaceOut;
     out.world = g[0];
     out.normal = g[1];

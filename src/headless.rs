@@ -7,7 +7,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use roview_sim::{InputLog, Scenario, SimError, Telemetry, run};
+use roview_sim::{InputLog, Scenario, SimError, Telemetry, run_observed};
+
+use crate::live::{Live, StreamOptions};
 
 /// Why a headless run failed, with the exit code it maps to.
 #[derive(Debug, thiserror::Error)]
@@ -24,6 +26,12 @@ pub enum HeadlessError {
     /// The renderer could not start or draw (exit 1).
     #[error("{0}")]
     Render(String),
+    /// The stream could not start (exit 1).
+    #[error("{0}")]
+    Stream(String),
+    /// Options that do not go together (exit 2).
+    #[error("{0}")]
+    Usage(String),
     /// Writing the outputs failed (exit 1).
     #[error("{context}: {source}")]
     Io {
@@ -38,9 +46,9 @@ impl HeadlessError {
     /// The process exit code.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Scenario(_) | Self::Log(_) => 2,
+            Self::Scenario(_) | Self::Log(_) | Self::Usage(_) => 2,
             Self::Sim(_) => 3,
-            Self::Io { .. } | Self::Render(_) => 1,
+            Self::Io { .. } | Self::Render(_) | Self::Stream(_) => 1,
         }
     }
 }
@@ -50,11 +58,16 @@ fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> HeadlessErro
     move |source| HeadlessError::Io { context, source }
 }
 
-/// `roview headless --scenario FILE --out DIR`.
-pub fn run_scenario(scenario_path: &Path, out: &Path) -> Result<(), HeadlessError> {
+/// `roview headless --scenario FILE --out DIR [--stream …]`.
+pub fn run_scenario(
+    scenario_path: &Path,
+    out: &Path,
+    stream: Option<StreamOptions>,
+) -> Result<(), HeadlessError> {
     let scenario = Scenario::load(scenario_path)?;
     let log = InputLog::from_scenario(&scenario);
-    execute(&log, &scenario_path.display().to_string(), out)
+    let live = stream.map(|o| Live::start(o, &scenario)).transpose()?;
+    execute(&log, &scenario_path.display().to_string(), out, live)
 }
 
 /// `roview replay --log FILE --out DIR`.
@@ -62,10 +75,15 @@ pub fn replay(log_path: &Path, out: &Path) -> Result<(), HeadlessError> {
     let name = log_path.display().to_string();
     let file = File::open(log_path).map_err(io(format!("cannot open {name}")))?;
     let log = InputLog::read(BufReader::new(file), &name)?;
-    execute(&log, &name, out)
+    execute(&log, &name, out, None)
 }
 
-fn execute(log: &InputLog, source: &str, out: &Path) -> Result<(), HeadlessError> {
+fn execute(
+    log: &InputLog,
+    source: &str,
+    out: &Path,
+    mut live: Option<Live>,
+) -> Result<(), HeadlessError> {
     std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
     let log_path = out.join("inputs.log");
     let file =
@@ -85,12 +103,18 @@ fn execute(log: &InputLog, source: &str, out: &Path) -> Result<(), HeadlessError
     let progress = Progress::new(log.steps);
     let wall = Instant::now();
     let mut step = 0u64;
-    let (summary, sim_error) = run(log, |row: &Telemetry| {
+    let (summary, sim_error) = run_observed(log, |sim, row: &Telemetry| {
         step += 1;
         progress.tick(step);
-        csv.serialize(row)
-    })
-    .map_err(|e| csv_error(&csv_path, e))?;
+        csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
+        match live.as_mut() {
+            Some(l) => l.after_step(sim, row),
+            None => Ok(()),
+        }
+    })?;
+    if let Some(l) = &live {
+        tracing::info!("stream closing with {} viewers connected", l.viewers());
+    }
     progress.finish();
     csv.flush()
         .map_err(io(format!("cannot write {}", csv_path.display())))?;

@@ -6,8 +6,11 @@
 //! subcommand is given; until then that prints this help.
 
 mod headless;
+mod live;
 mod render_cmd;
+mod scene_view;
 mod vessels_cmd;
+mod view_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,9 +39,35 @@ enum Commands {
         /// Folder for the outputs (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Serve the instructor's stream on this loopback address (e.g.
+        /// 127.0.0.1:8090; port 0 picks one): the viewer page, MJPEG,
+        /// telemetry. The URL is printed.
+        #[arg(long, value_name = "ADDR", conflicts_with = "stream_bind")]
+        stream: Option<std::net::SocketAddr>,
+        /// Serve the stream on any address (e.g. 0.0.0.0:8090 for the
+        /// classroom network); every request then needs the run's token,
+        /// printed with the URL.
+        #[arg(long, value_name = "ADDR")]
+        stream_bind: Option<std::net::SocketAddr>,
+        /// Render the pilot's camera into the stream (else telemetry only).
+        #[arg(long)]
+        render: bool,
+        /// Pace the run to real time (for watching) instead of flat out.
+        #[arg(long)]
+        realtime: bool,
+        /// Stream frame size.
+        #[arg(long, value_name = "WxH", default_value = "960x540", value_parser = render_cmd::parse_size)]
+        stream_size: (u32, u32),
+        /// Stream frames per second.
+        #[arg(long, value_name = "N", default_value_t = 20.0)]
+        stream_fps: f64,
+        /// Stream JPEG quality, 1–100.
+        #[arg(long, value_name = "Q", default_value_t = 70, value_parser = clap::value_parser!(u8).range(1..=100))]
+        stream_quality: u8,
+        /// Most stream viewers at once (more get 503).
+        #[arg(long, value_name = "N", default_value_t = 8)]
+        stream_clients: usize,
     },
-    /// Re-run a command log (a run's inputs.log) and write the same outputs
-    /// again; the telemetry is identical bit for bit on the same build.
     /// Render one moment of a scenario headless to a PNG: the pilot's view,
     /// a chase or an orbit camera, or the fouling-mask and range tool views.
     Render {
@@ -62,6 +91,27 @@ enum Commands {
         #[arg(long, value_enum, default_value_t = render_cmd::ViewKind::Final)]
         view: render_cmd::ViewKind,
     },
+    /// Play a scenario back in a window in real time from a camera (Esc
+    /// closes). Debug builds reload the shaders from shaders/ as they are
+    /// edited, keeping the last good ones when an edit does not compile.
+    View {
+        /// The scenario.
+        #[arg(long, value_name = "FILE")]
+        scenario: PathBuf,
+        /// Camera.
+        #[arg(long, value_enum, default_value_t = render_cmd::CameraKind::Fpv)]
+        camera: render_cmd::CameraKind,
+        /// Window size.
+        #[arg(long, value_name = "WxH", default_value = "960x540", value_parser = render_cmd::parse_size)]
+        size: (u32, u32),
+        /// Close after this many frames (for scripts), printing the frame rate.
+        #[arg(long, value_name = "N")]
+        frames: Option<u64>,
+        /// With --frames: write the last frame, read back from the window
+        /// itself, to this PNG.
+        #[arg(long, value_name = "F.png", requires = "frames")]
+        screenshot: Option<PathBuf>,
+    },
     /// List the installed vessels (assets/vessels, or $ROVIEW_ASSETS/vessels)
     /// with their component counts; check a new vessel file; export a
     /// vessel to glTF for any 3D viewer.
@@ -82,6 +132,8 @@ enum Commands {
         #[arg(long, value_name = "F.glb", requires = "export")]
         out: Option<PathBuf>,
     },
+    /// Re-run a command log (a run's inputs.log) and write the same outputs
+    /// again; the telemetry is identical bit for bit on the same build.
     Replay {
         /// The command log to replay.
         #[arg(long, value_name = "FILE")]
@@ -90,6 +142,27 @@ enum Commands {
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+}
+
+/// The stream's address from `--stream` (loopback only) or `--stream-bind`
+/// (any, with a token), and the flags that only make sense with one.
+fn stream_options(
+    stream: Option<std::net::SocketAddr>,
+    bind: Option<std::net::SocketAddr>,
+    render: bool,
+    realtime: bool,
+) -> Result<Option<std::net::SocketAddr>, headless::HeadlessError> {
+    let usage = |m: &str| headless::HeadlessError::Usage(m.to_string());
+    match (stream, bind) {
+        (Some(a), _) if !a.ip().is_loopback() => Err(usage(&format!(
+            "--stream serves loopback only, {a} is not: use --stream-bind {a} to listen there (every request then needs the printed token)"
+        ))),
+        (Some(a), _) | (None, Some(a)) => Ok(Some(a)),
+        (None, None) if render || realtime => Err(usage(
+            "--render and --realtime go with --stream ADDR or --stream-bind ADDR",
+        )),
+        (None, None) => Ok(None),
+    }
 }
 
 fn main() -> ExitCode {
@@ -104,7 +177,29 @@ fn main() -> ExitCode {
         .init();
     let cli = Cli::parse();
     let result = match cli.command {
-        Some(Commands::Headless { scenario, out }) => headless::run_scenario(&scenario, &out),
+        Some(Commands::Headless {
+            scenario,
+            out,
+            stream,
+            stream_bind,
+            render,
+            realtime,
+            stream_size,
+            stream_fps,
+            stream_quality,
+            stream_clients,
+        }) => stream_options(stream, stream_bind, render, realtime).and_then(|bind| {
+            let options = bind.map(|bind| live::StreamOptions {
+                bind,
+                size: stream_size,
+                fps: stream_fps,
+                quality: stream_quality,
+                max_clients: stream_clients,
+                render,
+                realtime,
+            });
+            headless::run_scenario(&scenario, &out, options)
+        }),
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
         Some(Commands::Render {
             scenario,
@@ -120,6 +215,19 @@ fn main() -> ExitCode {
             at_s,
             camera,
             view,
+        }),
+        Some(Commands::View {
+            scenario,
+            camera,
+            size,
+            frames,
+            screenshot,
+        }) => view_cmd::run(view_cmd::ViewArgs {
+            scenario,
+            camera,
+            frames,
+            size,
+            screenshot,
         }),
         Some(Commands::Vessels {
             json,

@@ -2,22 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{DVec3, Vec3};
-use roview_render::{Camera, Quality, RenderScene, Renderer, View, flat_seabed, harbour_meshes};
+use roview_render::{RenderScene, Renderer, View};
 use roview_sim::{InputLog, Scenario, simulate};
 
 use crate::headless::HeadlessError;
-
-/// Where the camera is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum CameraKind {
-    /// The pilot's forward camera on the vehicle.
-    Fpv,
-    /// Behind and above the vehicle, looking at it.
-    Chase,
-    /// Abeam of the vessel's midship, underwater (open water: round the vehicle).
-    Orbit,
-}
+pub use crate::scene_view::CameraKind;
+use crate::scene_view::SceneBuilder;
 
 /// Which image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -69,76 +59,17 @@ pub fn scene_of(
     let log = InputLog::from_scenario(scenario);
     let steps = ((at_s * scenario.step_hz).round() as u64).min(log.steps);
     let sim = simulate(&log, steps).map_err(HeadlessError::Sim)?;
-    let state = sim.vehicle_state();
-    let p = state.position_m;
-    let forward = (state.world_from_body * DVec3::X).as_vec3();
-    let fpv = p.as_vec3() + forward * 0.25;
-    let mut scene = RenderScene::open_water(scenario.visibility_m);
-    scene.swell = sim.config().ocean.swell.clone();
-    scene.time_s = sim.time_s();
-    scene.snow = scenario.render.snow;
-    scene.post = scenario.render.post;
-    scene.current_mps = sim.config().ocean.current.velocity_mps(0.0).as_vec3();
-    scene.fouling_lof = scenario.fouling_lof;
-    scene.view = match view {
+    let builder = SceneBuilder::new(&sim, scenario);
+    Ok(builder.scene(&sim, camera, view_of(view)))
+}
+
+/// The renderer's view for the CLI's.
+pub fn view_of(view: ViewKind) -> View {
+    match view {
         ViewKind::Final => View::Final,
         ViewKind::FoulingMask => View::FoulingMask,
         ViewKind::Range => View::Range,
-    };
-    scene.meshes = match sim.harbour() {
-        Some(h) => harbour_meshes(h),
-        None => vec![flat_seabed(scenario.seabed_depth_m as f32, 600.0)],
-    };
-    scene.camera = match (camera, sim.harbour()) {
-        (CameraKind::Fpv, _) => Camera {
-            position: fpv,
-            forward,
-            up: Vec3::Y,
-            fov_y_deg: 60.0,
-        },
-        (CameraKind::Chase, _) => {
-            let eye = p.as_vec3() - forward * 3.0 + Vec3::Y * 1.0;
-            Camera {
-                position: eye,
-                forward: p.as_vec3() - eye,
-                up: Vec3::Y,
-                fov_y_deg: 60.0,
-            }
-        }
-        (CameraKind::Orbit, Some(h)) => {
-            let f = &h.vessel.description.hull;
-            let target = Vec3::new(0.0, -0.5 * f.draft_m, 0.0);
-            // Abeam on the open side, close enough to see the plating in
-            // the chosen visibility (a third of it, 3–12 m off the side).
-            let off = (scenario.visibility_m as f32 / 3.0).clamp(3.0, 12.0);
-            let eye = Vec3::new(0.0, -0.5 * f.draft_m, 0.5 * f.beam_m + off);
-            Camera {
-                position: eye,
-                forward: target - eye,
-                up: Vec3::Y,
-                fov_y_deg: 60.0,
-            }
-        }
-        (CameraKind::Orbit, None) => {
-            let eye = p.as_vec3() + Vec3::new(6.0, 1.0, 0.0);
-            Camera {
-                position: eye,
-                forward: p.as_vec3() - eye,
-                up: Vec3::Y,
-                fov_y_deg: 60.0,
-            }
-        }
-    };
-    scene.shadows = scenario.render.shadows;
-    scene.quality = match scenario.render.quality.as_str() {
-        "low" => Quality::Low,
-        "high" => Quality::High,
-        _ => Quality::Medium,
-    };
-    if scenario.render.lights {
-        scene.mount_lamp_rig(fpv, forward);
     }
-    Ok(scene)
 }
 
 /// `roview render`.
@@ -147,46 +78,23 @@ pub fn run(args: &RenderArgs) -> Result<(), HeadlessError> {
     let scene = scene_of(&scenario, args.at_s, args.camera, args.view)?;
     let renderer = Renderer::new_headless().map_err(|e| HeadlessError::Render(e.to_string()))?;
     let (w, h) = args.size;
-    let frame = renderer
-        .render(&scene, w, h)
-        .map_err(|e| HeadlessError::Render(e.to_string()))?;
+    let render_error = |e: roview_render::RenderError| HeadlessError::Render(e.to_string());
     let result = match args.view {
-        ViewKind::Final => {
-            let pixels = frame
-                .display
-                .clone()
-                .unwrap_or_else(|| frame.to_srgb8(scene.exposure));
-            write_png(
-                &args.out,
-                w,
-                h,
-                png::ColorType::Rgba,
-                png::BitDepth::Eight,
-                &pixels,
-            )
-        }
-        ViewKind::FoulingMask => write_png(
+        // What the pilot sees: the display path at the scenario's quality.
+        ViewKind::Final => write_png(
             &args.out,
             w,
             h,
             png::ColorType::Rgba,
             png::BitDepth::Eight,
-            &frame.to_mask8(),
+            &renderer
+                .render_display(&scene, w, h)
+                .map_err(render_error)?
+                .rgba,
         ),
-        ViewKind::Range => {
-            let bytes: Vec<u8> = frame
-                .to_range_cm()
-                .iter()
-                .flat_map(|v| v.to_be_bytes())
-                .collect();
-            write_png(
-                &args.out,
-                w,
-                h,
-                png::ColorType::Grayscale,
-                png::BitDepth::Sixteen,
-                &bytes,
-            )
+        _ => {
+            let frame = renderer.render(&scene, w, h).map_err(render_error)?;
+            write_tool_view(args, &frame)
         }
     };
     result.map_err(|e| HeadlessError::Io {
@@ -201,6 +109,56 @@ pub fn run(args: &RenderArgs) -> Result<(), HeadlessError> {
         args.out.display()
     );
     Ok(())
+}
+
+/// The fouling-mask and range views, from the full linear readback.
+fn write_tool_view(args: &RenderArgs, frame: &roview_render::Frame) -> std::io::Result<()> {
+    let (w, h) = args.size;
+    match args.view {
+        ViewKind::FoulingMask => write_png(
+            &args.out,
+            w,
+            h,
+            png::ColorType::Rgba,
+            png::BitDepth::Eight,
+            &frame.to_mask8(),
+        ),
+        // Range (the final view never comes here: it takes the display path).
+        _ => {
+            let bytes: Vec<u8> = frame
+                .to_range_cm()
+                .iter()
+                .flat_map(|v| v.to_be_bytes())
+                .collect();
+            write_png(
+                &args.out,
+                w,
+                h,
+                png::ColorType::Grayscale,
+                png::BitDepth::Sixteen,
+                &bytes,
+            )
+        }
+    }
+}
+
+/// Writes a display frame as an 8-bit RGBA PNG.
+pub fn write_rgba_png(
+    path: &Path,
+    frame: &roview_render::DisplayFrame,
+) -> Result<(), HeadlessError> {
+    write_png(
+        path,
+        frame.width,
+        frame.height,
+        png::ColorType::Rgba,
+        png::BitDepth::Eight,
+        &frame.rgba,
+    )
+    .map_err(|e| HeadlessError::Io {
+        context: format!("cannot write {}", path.display()),
+        source: e,
+    })
 }
 
 fn write_png(

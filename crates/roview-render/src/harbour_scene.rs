@@ -1,24 +1,26 @@
 //! Render meshes from the vessel crate's geometry: the harbour, the vessel
 //! and its fittings, with the materials they are made of.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 use roview_vessel::{Category, Harbour, HarbourPart, Mesh};
 
 use crate::scene::{Material, RenderMesh};
 
-fn render_mesh(mesh: &Mesh, material: Material) -> RenderMesh {
-    RenderMesh {
+fn render_mesh(mesh: &Mesh, material: Material) -> Arc<RenderMesh> {
+    Arc::new(RenderMesh {
         normals: mesh.normals(),
         positions: mesh.positions.clone(),
         niche: mesh.niche.clone(),
         triangles: mesh.triangles.clone(),
         material,
-    }
+    })
 }
 
 /// Every mesh of the harbour: seabed, quay, pier, piles, fenders, the hull
 /// and the vessel's parts (the same geometry the colliders are).
-pub fn harbour_meshes(harbour: &Harbour) -> Vec<RenderMesh> {
+pub fn harbour_meshes(harbour: &Harbour) -> Vec<Arc<RenderMesh>> {
     let mut out = Vec::new();
     for (part, mesh) in &harbour.structures {
         let material = match part {
@@ -42,9 +44,9 @@ pub fn harbour_meshes(harbour: &Harbour) -> Vec<RenderMesh> {
 }
 
 /// A flat seabed square of half-size `half_m` at `depth_m`, for open water.
-pub fn flat_seabed(depth_m: f32, half_m: f32) -> RenderMesh {
+pub fn flat_seabed(depth_m: f32, half_m: f32) -> Arc<RenderMesh> {
     let y = -depth_m;
-    RenderMesh {
+    Arc::new(RenderMesh {
         positions: vec![
             Vec3::new(-half_m, y, -half_m),
             Vec3::new(half_m, y, -half_m),
@@ -55,5 +57,5 @@ pub fn flat_seabed(depth_m: f32, half_m: f32) -> RenderMesh {
         niche: vec![0.0; 4],
         triangles: vec![[0, 2, 1], [0, 3, 2]],
         material: Material::Sand,
-    }
+    })
 }

@@ -5,17 +5,31 @@
 //! May depend on wgpu, glam, roview-ocean (the water's optics and the
 //! shared height field) and roview-vessel (mesh data). Its WGSL lives in the workspace's `shaders/`.
 //!
-//! Today: the scene pass with the water medium along the view ray's range,
-//! depth-attenuated daylight, the flood lamp, procedural fouling, and the
-//! final, fouling-mask and range views with offscreen readback.
+//! Passes in a fixed order (see `passes`): side-lamp shadow maps, a depth
+//! prepass, the scene (meshes through the water medium, the sea surface,
+//! the open-water backdrop, marine snow), the lamps' beams at reduced
+//! resolution, and post. Frames come out three ways: a full linear
+//! readback for tools and tests (`Renderer::render`), the 8-bit display
+//! image at the quality's render scale (`render_display`, and the
+//! double-buffered asynchronous `Capture` for the mirror camera), and a
+//! window's swapchain (`render_to_view`).
 
+mod capture;
 pub mod harbour_scene;
+mod passes;
 pub mod renderer;
+mod resources;
 pub mod scene;
+pub mod vehicle_scene;
+mod window;
 
+pub use capture::{Capture, CapturedFrame};
 pub use harbour_scene::{flat_seabed, harbour_meshes};
+pub use passes::DisplayFrame;
 pub use renderer::{
     COMMON_WGSL, Frame, POST_WGSL, RenderError, Renderer, SCENE_WGSL, SHADOW_WGSL, SNOW_WGSL,
     SURFACE_WGSL, ShaderSources, draw_range_m, macrofouling_threshold,
 };
 pub use scene::{Camera, Lamp, Material, Quality, RenderMesh, RenderScene, View, box_render_mesh};
+pub use vehicle_scene::{UMBILICAL_DRAWN_RADIUS_M, umbilical_mesh, vehicle_meshes};
+pub use window::{Overlay, Presented, WindowRenderer};

@@ -1,10 +1,15 @@
 //! The wgpu device, the scene pipeline and offscreen capture with readback.
 
-use glam::Vec3;
+use std::sync::Mutex;
+
 use roview_ocean::WaterOptics;
-use wgpu::util::DeviceExt;
 
 use crate::scene::{RenderScene, View};
+
+use crate::resources::{
+    BEAM_FORMAT, DEPTH_FORMAT, DISPLAY_FORMAT, RADIANCE_FORMAT, RANGE_FORMAT, Resources,
+    Timestamps, Vertex,
+};
 
 /// WGSL shared by every pass (`shaders/common.wgsl`), prepended to each.
 pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
@@ -17,69 +22,68 @@ pub const SHADOW_WGSL: &str = include_str!("../../../shaders/shadow.wgsl");
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct SideLampUniform {
-    view_proj: [[f32; 4]; 4],
-    position: [f32; 4],
-    axis: [f32; 4],
+pub(crate) struct SideLampUniform {
+    pub view_proj: [[f32; 4]; 4],
+    pub position: [f32; 4],
+    pub axis: [f32; 4],
 }
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct LampsUniform {
-    side: [SideLampUniform; 2],
-    quality: [f32; 4],
-    scattering: [f32; 4],
+pub(crate) struct LampsUniform {
+    pub side: [SideLampUniform; 2],
+    pub quality: [f32; 4],
+    pub scattering: [f32; 4],
 }
 
 /// The post pass (`shaders/post.wgsl`, standalone).
 pub const POST_WGSL: &str = include_str!("../../../shaders/post.wgsl");
-/// Display format the post pass writes.
-const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Post defaults: a slight blur, faint grain, a soft vignette, the full grade.
-const POST_BLUR: f32 = 0.25;
-const POST_GRAIN: f32 = 0.02;
-const POST_VIGNETTE: f32 = 0.35;
+pub(crate) const POST_BLUR: f32 = 0.25;
+pub(crate) const POST_GRAIN: f32 = 0.02;
+pub(crate) const POST_VIGNETTE: f32 = 0.35;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct PostUniform {
-    params: [f32; 4],
-    extra: [f32; 4],
+pub(crate) struct PostUniform {
+    pub params: [f32; 4],
+    pub extra: [f32; 4],
+    pub beams: [f32; 4],
 }
 
 /// The marine snow pass (`shaders/snow.wgsl`).
 pub const SNOW_WGSL: &str = include_str!("../../../shaders/snow.wgsl");
 
 /// Half-size of the box of marine snow round the camera, m.
-const SNOW_BOX_HALF_M: f32 = 4.0;
+pub(crate) const SNOW_BOX_HALF_M: f32 = 4.0;
 /// Specks in that box in the clearest water; turbid water holds up to
 /// seven times as many.
-const SNOW_SPECKS_CLEAR: u32 = 1500;
+pub(crate) const SNOW_SPECKS_CLEAR: u32 = 1500;
 /// Radius of a speck, m (0.5–1.5× this).
-const SNOW_SPECK_RADIUS_M: f32 = 0.004;
+pub(crate) const SNOW_SPECK_RADIUS_M: f32 = 0.004;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct SnowUniform {
-    drift: [f32; 4],
-    size: [f32; 4],
+pub(crate) struct SnowUniform {
+    pub drift: [f32; 4],
+    pub size: [f32; 4],
 }
 
 /// Half-extent of the drawn sea surface round the camera, m, and its grid
 /// spacing: 0.5 m keeps the triangles within a millimetre of the analytic
 /// Gerstner surface for the shortest preset wave (6 m).
-const SURFACE_HALF_EXTENT_M: f32 = 40.0;
-const SURFACE_SPACING_M: f32 = 0.5;
+pub(crate) const SURFACE_HALF_EXTENT_M: f32 = 40.0;
+pub(crate) const SURFACE_SPACING_M: f32 = 0.5;
 /// Most swell components the surface pass takes.
-const MAX_WAVES: usize = 4;
+pub(crate) const MAX_WAVES: usize = 4;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct WavesUniform {
-    info: [f32; 4],
-    shape: [[f32; 4]; MAX_WAVES],
-    direction: [[f32; 4]; MAX_WAVES],
-    sky: [f32; 4],
+pub(crate) struct WavesUniform {
+    pub info: [f32; 4],
+    pub shape: [[f32; 4]; MAX_WAVES],
+    pub direction: [[f32; 4]; MAX_WAVES],
+    pub sky: [f32; 4],
 }
 
 /// What can go wrong setting up or drawing.
@@ -112,6 +116,9 @@ pub struct Frame {
     pub display: Option<Vec<u8>>,
     /// Meshes drawn (after range-limited culling).
     pub meshes_drawn: usize,
+    /// GPU time of the frame's passes, ms, where the adapter has
+    /// timestamp queries.
+    pub gpu_ms: Option<f64>,
 }
 
 impl Frame {
@@ -162,29 +169,17 @@ impl Frame {
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct FrameUniform {
-    view_proj: [[f32; 4]; 4],
-    inv_view_proj: [[f32; 4]; 4],
-    camera: [f32; 4],
-    attenuation: [f32; 4],
-    veil: [f32; 4],
-    diffuse: [f32; 4],
-    lamp_position: [f32; 4],
-    lamp_axis: [f32; 4],
-    fouling: [f32; 4],
+pub(crate) struct FrameUniform {
+    pub view_proj: [[f32; 4]; 4],
+    pub inv_view_proj: [[f32; 4]; 4],
+    pub camera: [f32; 4],
+    pub attenuation: [f32; 4],
+    pub veil: [f32; 4],
+    pub diffuse: [f32; 4],
+    pub lamp_position: [f32; 4],
+    pub lamp_axis: [f32; 4],
+    pub fouling: [f32; 4],
 }
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Vertex {
-    position: [f32; 3],
-    normal: [f32; 3],
-    attributes: [f32; 2],
-}
-
-const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
-const RANGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Macrofouling threshold of the shader's growth field for a Level of
 /// Fouling: the share of the underwater hull whose growth exceeds it is
@@ -205,22 +200,38 @@ pub fn macrofouling_threshold(lof: u8) -> f32 {
 
 /// The renderer: device, queue and the scene pipeline.
 pub struct Renderer {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    pipeline: wgpu::RenderPipeline,
-    unlit_pipeline: wgpu::RenderPipeline,
-    bind_layout: wgpu::BindGroupLayout,
-    surface_pipeline: wgpu::RenderPipeline,
-    surface_layout: wgpu::BindGroupLayout,
-    snow_pipeline: wgpu::RenderPipeline,
-    backdrop_pipeline: wgpu::RenderPipeline,
-    unlit_backdrop_pipeline: wgpu::RenderPipeline,
-    post_pipeline: wgpu::RenderPipeline,
-    post_layout: wgpu::BindGroupLayout,
-    lamps_layout: wgpu::BindGroupLayout,
-    shadow_pipeline: wgpu::RenderPipeline,
-    shadow_view_layout: wgpu::BindGroupLayout,
-    shadow_sampler: wgpu::Sampler,
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
+    pub(crate) pipeline: wgpu::RenderPipeline,
+    pub(crate) unlit_pipeline: wgpu::RenderPipeline,
+    pub(crate) prepass_pipeline: wgpu::RenderPipeline,
+    pub(crate) bind_layout: wgpu::BindGroupLayout,
+    pub(crate) surface_pipeline: wgpu::RenderPipeline,
+    pub(crate) surface_layout: wgpu::BindGroupLayout,
+    pub(crate) snow_pipeline: wgpu::RenderPipeline,
+    pub(crate) backdrop_pipeline: wgpu::RenderPipeline,
+    pub(crate) unlit_backdrop_pipeline: wgpu::RenderPipeline,
+    pub(crate) beam_pipeline: wgpu::RenderPipeline,
+    pub(crate) beam_in_layout: wgpu::BindGroupLayout,
+    pub(crate) composite_pipeline: wgpu::RenderPipeline,
+    pub(crate) composite_layout: wgpu::BindGroupLayout,
+    pub(crate) linear_sampler: wgpu::Sampler,
+    pub(crate) post_pipeline: wgpu::RenderPipeline,
+    pub(crate) post_layout: wgpu::BindGroupLayout,
+    /// The post pass for other output formats (a window's swapchain).
+    post_module: wgpu::ShaderModule,
+    post_pipeline_layout: wgpu::PipelineLayout,
+    pub(crate) lamps_layout: wgpu::BindGroupLayout,
+    pub(crate) shadow_pipeline: wgpu::RenderPipeline,
+    pub(crate) shadow_view_layout: wgpu::BindGroupLayout,
+    pub(crate) shadow_sampler: wgpu::Sampler,
+    /// A comparison sampler without filtering, for the low preset's hard
+    /// shadows (one texel compared instead of four).
+    pub(crate) hard_shadow_sampler: wgpu::Sampler,
+    /// Buffers and targets kept between frames.
+    pub(crate) res: Mutex<Resources>,
+    /// GPU timestamps, where the adapter has them.
+    pub(crate) timestamps: Option<Timestamps>,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
     /// When the shaders in the source tree were last loaded (debug reload).
@@ -245,9 +256,18 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        Self::from_adapter(&adapter)
+    }
+
+    /// A renderer on an adapter already chosen (the window picks one that
+    /// can present to its surface). Asks for timestamp queries where the
+    /// adapter has them, for the GPU times the benches report.
+    pub fn from_adapter(adapter: &wgpu::Adapter) -> Result<Self, RenderError> {
         let adapter_name = adapter.get_info().name;
+        let required_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("roview"),
+            required_features,
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
@@ -374,6 +394,11 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let hard_shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("hard shadow"),
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
         let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("shadow"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -398,7 +423,7 @@ impl Renderer {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
             })],
-            &[],
+            (&[], wgpu::CompareFunction::LessEqual),
         );
         let unlit_pipeline = mesh_pipeline(
             &device,
@@ -411,7 +436,7 @@ impl Renderer {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &attributes,
             })],
-            &[("LIT", 0.0)],
+            (&[("LIT", 0.0)], wgpu::CompareFunction::LessEqual),
         );
         let backdrop = |constants: &[(&str, f64)]| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -463,7 +488,7 @@ impl Renderer {
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &rest,
             })],
-            &[],
+            (&[], wgpu::CompareFunction::Less),
         );
         let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post"),
@@ -472,13 +497,29 @@ impl Renderer {
                     binding: 0,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
                         view_dimension: wgpu::TextureViewDimension::D2,
                         multisampled: false,
                     },
                     count: None,
                 },
                 uniform_entry(1),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
             ],
         });
         let post_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -486,27 +527,8 @@ impl Renderer {
             bind_group_layouts: &[Some(&post_layout)],
             immediate_size: 0,
         });
-        let post_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("post"),
-            layout: Some(&post_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &post_module,
-                entry_point: Some("vs_post"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &post_module,
-                entry_point: Some("fs_post"),
-                compilation_options: Default::default(),
-                targets: &[Some(DISPLAY_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let post_pipeline =
+            post_pipeline_for(&device, &post_pipeline_layout, &post_module, DISPLAY_FORMAT);
         // The snow pass shares the surface pass's two-uniform layout.
         let snow_pipeline = mesh_pipeline(
             &device,
@@ -515,9 +537,143 @@ impl Renderer {
             &snow_module,
             ("vs_snow", "fs_snow"),
             &[],
-            &[],
+            (&[], wgpu::CompareFunction::Less),
         );
+        // The depth prepass: every mesh's depth first, so the costly scene
+        // shading runs once per pixel (LessEqual) whatever the draw order.
+        let prepass_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("depth prepass"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+        let prepass_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("depth prepass"),
+            layout: Some(&prepass_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        // The beams at half resolution from the range, and their additive
+        // composite into the radiance.
+        let texture_entry = |binding, filterable| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let beam_in_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("beam inputs"),
+            entries: &[texture_entry(0, false)],
+        });
+        let composite_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("beam composite"),
+            entries: &[
+                texture_entry(1, true),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let fullscreen = |label: &str,
+                          group2: &wgpu::BindGroupLayout,
+                          fs: &str,
+                          target: wgpu::ColorTargetState| {
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(&bind_layout), Some(&lamps_layout), Some(group2)],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_backdrop"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(target)],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let beam_pipeline = fullscreen("beams", &beam_in_layout, "fs_beams", BEAM_FORMAT.into());
+        let composite_pipeline = fullscreen(
+            "beam composite",
+            &composite_layout,
+            "fs_composite",
+            wgpu::ColorTargetState {
+                format: RADIANCE_FORMAT,
+                blend: Some(wgpu::BlendState {
+                    color: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::One,
+                        dst_factor: wgpu::BlendFactor::One,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                    alpha: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::Zero,
+                        dst_factor: wgpu::BlendFactor::One,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                }),
+                write_mask: wgpu::ColorWrites::ALL,
+            },
+        );
+        let linear_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("linear clamp"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let timestamps = Timestamps::new(&device, &queue);
         Self {
+            prepass_pipeline,
+            beam_pipeline,
+            beam_in_layout,
+            composite_pipeline,
+            composite_layout,
+            linear_sampler,
+            post_module,
+            post_pipeline_layout,
+            res: Mutex::new(Resources::default()),
+            timestamps,
             device,
             queue,
             pipeline,
@@ -534,12 +690,13 @@ impl Renderer {
             shadow_pipeline,
             shadow_view_layout,
             shadow_sampler,
+            hard_shadow_sampler,
             adapter_name,
             shaders_loaded_at: None,
         }
     }
 
-    fn uniform(scene: &RenderScene, width: u32, height: u32) -> FrameUniform {
+    pub(crate) fn uniform(scene: &RenderScene, width: u32, height: u32) -> FrameUniform {
         let aspect = width as f32 / height as f32;
         let c = &scene.camera;
         let view = glam::camera::rh::view::look_to_mat4(c.position, c.forward.normalize(), c.up);
@@ -596,529 +753,6 @@ impl Renderer {
             ],
         }
     }
-
-    /// Renders the scene offscreen at `width × height` and reads it back.
-    pub fn render(
-        &self,
-        scene: &RenderScene,
-        width: u32,
-        height: u32,
-    ) -> Result<Frame, RenderError> {
-        let device = &self.device;
-        let uniform = Self::uniform(scene, width, height);
-        let ubuf = upload(
-            device,
-            Some("frame"),
-            bytemuck::bytes_of(&uniform),
-            wgpu::BufferUsages::UNIFORM,
-        );
-        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &self.bind_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: ubuf.as_entire_binding(),
-            }],
-        });
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
-        let target = |format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: None,
-                size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let copy = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        let radiance = target(RADIANCE_FORMAT, copy | wgpu::TextureUsages::TEXTURE_BINDING);
-        let range = target(RANGE_FORMAT, copy);
-        let depth = target(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let views = [&radiance, &range, &depth].map(|t| t.create_view(&Default::default()));
-
-        let range_limit = if scene.camera.position.y < scene.sea_level_y {
-            draw_range_m(&scene.water)
-        } else {
-            f32::INFINITY
-        };
-        let meshes: Vec<(wgpu::Buffer, wgpu::Buffer, u32)> = scene
-            .meshes
-            .iter()
-            .filter(|m| !m.triangles.is_empty())
-            // Range-limited drawing: what lies wholly beyond the water's
-            // draw range cannot show, so murkier water draws less.
-            .filter(|m| within_range(m, scene.camera.position, range_limit))
-            .map(|m| {
-                let vertices: Vec<Vertex> = (0..m.positions.len())
-                    .map(|i| Vertex {
-                        position: m.positions[i].to_array(),
-                        normal: m.normals.get(i).copied().unwrap_or(Vec3::Y).to_array(),
-                        attributes: [
-                            m.niche.get(i).copied().unwrap_or(0.0),
-                            m.material as u32 as f32,
-                        ],
-                    })
-                    .collect();
-                let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
-                let vb = upload(
-                    device,
-                    None,
-                    bytemuck::cast_slice(&vertices),
-                    wgpu::BufferUsages::VERTEX,
-                );
-                let ib = upload(
-                    device,
-                    None,
-                    bytemuck::cast_slice(&indices),
-                    wgpu::BufferUsages::INDEX,
-                );
-                (vb, ib, indices.len() as u32)
-            })
-            .collect();
-
-        // The sea surface: a rest grid round the camera, displaced on the GPU.
-        let waves = waves_uniform(scene);
-        let wbuf = upload(
-            device,
-            Some("waves"),
-            bytemuck::bytes_of(&waves),
-            wgpu::BufferUsages::UNIFORM,
-        );
-        let surface_bind = self.frame_and(&ubuf, &wbuf, "surface");
-        let (grid, grid_indices) = surface_grid(scene.camera.position);
-        let grid_vb = upload(
-            device,
-            Some("surface grid"),
-            bytemuck::cast_slice(&grid),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let grid_ib = upload(
-            device,
-            Some("surface grid"),
-            bytemuck::cast_slice(&grid_indices),
-            wgpu::BufferUsages::INDEX,
-        );
-
-        // Marine snow: denser as the water turns murky.
-        let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
-            / (WaterOptics::RANGE_M.1 - WaterOptics::RANGE_M.0))
-            .clamp(0.0, 1.0) as f32;
-        let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
-        let drift = scene.current_mps * scene.time_s as f32;
-        let snow = SnowUniform {
-            drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
-            size: [SNOW_SPECK_RADIUS_M, 0.0, 0.0, 0.0],
-        };
-        let sbuf = upload(
-            device,
-            Some("snow"),
-            bytemuck::bytes_of(&snow),
-            wgpu::BufferUsages::UNIFORM,
-        );
-        let snow_bind = self.frame_and(&ubuf, &sbuf, "snow");
-
-        let meshes_drawn = meshes.len();
-        let underwater = scene.camera.position.y < scene.sea_level_y;
-        let background = if scene.view == View::Final && underwater {
-            wgpu::Color {
-                r: uniform.veil[0] as f64,
-                g: uniform.veil[1] as f64,
-                b: uniform.veil[2] as f64,
-                a: 1.0,
-            }
-        } else if scene.view == View::Final {
-            wgpu::Color {
-                r: 0.55,
-                g: 0.65,
-                b: 0.8,
-                a: 1.0,
-            }
-        } else {
-            wgpu::Color::BLACK
-        };
-        let mut encoder = device.create_command_encoder(&Default::default());
-        let lamps_bind = self.shadow_passes(&mut encoder, scene, &meshes);
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &views[0],
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(background),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &views[1],
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                ],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &views[2],
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
-            pass.set_pipeline(if lit {
-                &self.pipeline
-            } else {
-                &self.unlit_pipeline
-            });
-            pass.set_bind_group(0, &bind, &[]);
-            pass.set_bind_group(1, &lamps_bind, &[]);
-            for (vb, ib, n) in &meshes {
-                pass.set_vertex_buffer(0, vb.slice(..));
-                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..*n, 0, 0..1);
-            }
-            if scene.surface {
-                pass.set_pipeline(&self.surface_pipeline);
-                pass.set_bind_group(0, &surface_bind, &[]);
-                pass.set_vertex_buffer(0, grid_vb.slice(..));
-                pass.set_index_buffer(grid_ib.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..grid_indices.len() as u32, 0, 0..1);
-            }
-            pass.set_pipeline(if lit {
-                &self.backdrop_pipeline
-            } else {
-                &self.unlit_backdrop_pipeline
-            });
-            pass.set_bind_group(0, &bind, &[]);
-            pass.set_bind_group(1, &lamps_bind, &[]);
-            pass.draw(0..3, 0..1);
-            if scene.snow && scene.view == View::Final && underwater {
-                pass.set_pipeline(&self.snow_pipeline);
-                pass.set_bind_group(0, &snow_bind, &[]);
-                pass.draw(0..6, 0..specks);
-            }
-        }
-        let read =
-            |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, bytes_per_px: u32| {
-                let row = (width * bytes_per_px).div_ceil(256) * 256;
-                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: None,
-                    size: (row * height) as u64,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                });
-                encoder.copy_texture_to_buffer(
-                    texture.as_image_copy(),
-                    wgpu::TexelCopyBufferInfo {
-                        buffer: &buffer,
-                        layout: wgpu::TexelCopyBufferLayout {
-                            offset: 0,
-                            bytes_per_row: Some(row),
-                            rows_per_image: Some(height),
-                        },
-                    },
-                    size,
-                );
-                (buffer, row)
-            };
-        // Post: the final view through the GPU post pass to 8-bit colour.
-        let post = (scene.post && scene.view == View::Final).then(|| {
-            let display = target(DISPLAY_FORMAT, copy);
-            let uniform = PostUniform {
-                params: [scene.exposure, POST_BLUR, POST_GRAIN, POST_VIGNETTE],
-                extra: [(scene.time_s.fract() * 97.0) as f32, 1.0, 0.0, 0.0],
-            };
-            let pbuf = upload(
-                device,
-                Some("post"),
-                bytemuck::bytes_of(&uniform),
-                wgpu::BufferUsages::UNIFORM,
-            );
-            let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("post"),
-                layout: &self.post_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&views[0]),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: pbuf.as_entire_binding(),
-                    },
-                ],
-            });
-            let view = display.create_view(&Default::default());
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("post"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&self.post_pipeline);
-                pass.set_bind_group(0, &bind, &[]);
-                pass.draw(0..3, 0..1);
-            }
-            read(&mut encoder, &display, 4)
-        });
-        let (rad_buf, rad_row) = read(&mut encoder, &radiance, 16);
-        let (range_buf, range_row) = read(&mut encoder, &range, 4);
-        self.queue.submit([encoder.finish()]);
-
-        let fetch =
-            |buffer: &wgpu::Buffer, row: u32, px_bytes: u32| -> Result<Vec<f32>, RenderError> {
-                let bytes = self.read_rows(buffer, row, width * px_bytes, height)?;
-                Ok(bytes
-                    .chunks_exact(4)
-                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect())
-            };
-        let rad = fetch(&rad_buf, rad_row, 16)?;
-        let range_m = fetch(&range_buf, range_row, 4)?;
-        let display = match &post {
-            None => None,
-            Some((buffer, row)) => Some(self.read_rows(buffer, *row, width * 4, height)?),
-        };
-        Ok(Frame {
-            width,
-            height,
-            radiance: rad
-                .chunks_exact(4)
-                .map(|c| [c[0], c[1], c[2], c[3]])
-                .collect(),
-            range_m,
-            display,
-            meshes_drawn,
-        })
-    }
-}
-
-impl Renderer {
-    /// Renders each side lamp's shadow map and returns the scene pass's
-    /// lamp bind group (a 1×1 cleared map when there is nothing to shadow).
-    fn shadow_passes(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        scene: &RenderScene,
-        meshes: &[(wgpu::Buffer, wgpu::Buffer, u32)],
-    ) -> wgpu::BindGroup {
-        let device = &self.device;
-        let (steps, map_size, pcf) = scene.quality.settings();
-        let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
-        let shadows = scene.shadows && !scene.side_lamps.is_empty();
-        let size = if shadows { map_size } else { 1 };
-        let maps = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow maps"),
-            size: wgpu::Extent3d {
-                width: size,
-                height: size,
-                depth_or_array_layers: 2,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let mut uniform = LampsUniform {
-            side: [SideLampUniform {
-                view_proj: glam::Mat4::IDENTITY.to_cols_array_2d(),
-                position: [0.0; 4],
-                axis: [0.0, 0.0, -1.0, 1.0],
-            }; 2],
-            quality: [
-                if lit { steps as f32 } else { 0.0 },
-                1.0 / size as f32,
-                pcf as f32,
-                if shadows { 1.0 } else { 0.0 },
-            ],
-            scattering: {
-                let b = scene.water.scattering_rgb;
-                [b[0] as f32, b[1] as f32, b[2] as f32, 0.0]
-            },
-        };
-        for (i, lamp) in scene.side_lamps.iter().take(2).enumerate() {
-            let axis = lamp.axis.normalize();
-            let up = if axis.y.abs() > 0.95 {
-                Vec3::X
-            } else {
-                Vec3::Y
-            };
-            let view = glam::camera::rh::view::look_to_mat4(lamp.position, axis, up);
-            let fov = (2.0 * lamp.half_angle_deg + 10.0).min(170.0).to_radians();
-            let proj = glam::camera::rh::proj::directx::perspective(fov, 1.0, 0.05, 80.0);
-            let view_proj = proj * view;
-            uniform.side[i] = SideLampUniform {
-                view_proj: view_proj.to_cols_array_2d(),
-                position: [
-                    lamp.position.x,
-                    lamp.position.y,
-                    lamp.position.z,
-                    lamp.intensity,
-                ],
-                axis: [
-                    axis.x,
-                    axis.y,
-                    axis.z,
-                    lamp.half_angle_deg.to_radians().cos(),
-                ],
-            };
-            if !shadows {
-                continue;
-            }
-            let vbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("shadow view"),
-                contents: bytemuck::cast_slice(&view_proj.to_cols_array()),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            let vbind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadow view"),
-                layout: &self.shadow_view_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: vbuf.as_entire_binding(),
-                }],
-            });
-            let layer = maps.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2),
-                base_array_layer: i as u32,
-                array_layer_count: Some(1),
-                ..Default::default()
-            });
-            let mut pass = depth_pass(encoder, &layer, "shadow");
-            pass.set_pipeline(&self.shadow_pipeline);
-            pass.set_bind_group(0, &vbind, &[]);
-            for (vb, ib, n) in meshes {
-                pass.set_vertex_buffer(0, vb.slice(..));
-                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..*n, 0, 0..1);
-            }
-        }
-        if !shadows {
-            // Clear both layers so the bound map is defined.
-            for i in 0..2u32 {
-                let layer = maps.create_view(&wgpu::TextureViewDescriptor {
-                    dimension: Some(wgpu::TextureViewDimension::D2),
-                    base_array_layer: i,
-                    array_layer_count: Some(1),
-                    ..Default::default()
-                });
-                depth_pass(encoder, &layer, "shadow clear");
-            }
-        }
-        let ubuf = upload(
-            device,
-            Some("lamps"),
-            bytemuck::bytes_of(&uniform),
-            wgpu::BufferUsages::UNIFORM,
-        );
-        let array_view = maps.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("lamps"),
-            layout: &self.lamps_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: ubuf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&array_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.shadow_sampler),
-                },
-            ],
-        })
-    }
-}
-
-/// The swell's components for the GPU, phases reduced to φ − ω t mod 2π
-/// in f64 so long runs keep their precision in f32.
-fn waves_uniform(scene: &RenderScene) -> WavesUniform {
-    let mut u = WavesUniform {
-        info: [0.0, scene.sea_level_y, 0.0, 0.0],
-        shape: [[0.0; 4]; MAX_WAVES],
-        direction: [[0.0; 4]; MAX_WAVES],
-        sky: [
-            0.75 * scene.daylight,
-            0.85 * scene.daylight,
-            1.0 * scene.daylight,
-            0.0,
-        ],
-    };
-    let waves = &scene.swell.waves;
-    u.info[0] = waves.len().min(MAX_WAVES) as f32;
-    for (i, w) in waves.iter().take(MAX_WAVES).enumerate() {
-        let phase =
-            (w.phase_rad - w.angular_frequency() * scene.time_s).rem_euclid(std::f64::consts::TAU);
-        u.shape[i] = [
-            w.amplitude_m as f32,
-            w.wavenumber() as f32,
-            w.steepness as f32,
-            phase as f32,
-        ];
-        let d = glam::DVec2::from(w.direction_xz).normalize_or_zero();
-        u.direction[i] = [d.x as f32, d.y as f32, 0.0, 0.0];
-    }
-    u
-}
-
-/// Rest positions of the surface grid round the camera, snapped to the
-/// spacing so the grid does not swim as the camera moves.
-fn surface_grid(camera: Vec3) -> (Vec<[f32; 2]>, Vec<u32>) {
-    let n = (2.0 * SURFACE_HALF_EXTENT_M / SURFACE_SPACING_M) as u32;
-    let x0 = (camera.x / SURFACE_SPACING_M).round() * SURFACE_SPACING_M - SURFACE_HALF_EXTENT_M;
-    let z0 = (camera.z / SURFACE_SPACING_M).round() * SURFACE_SPACING_M - SURFACE_HALF_EXTENT_M;
-    let mut vertices = Vec::with_capacity(((n + 1) * (n + 1)) as usize);
-    for j in 0..=n {
-        for i in 0..=n {
-            vertices.push([
-                x0 + i as f32 * SURFACE_SPACING_M,
-                z0 + j as f32 * SURFACE_SPACING_M,
-            ]);
-        }
-    }
-    let mut indices = Vec::with_capacity((n * n * 6) as usize);
-    for j in 0..n {
-        for i in 0..n {
-            let a = j * (n + 1) + i;
-            indices.extend_from_slice(&[a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2]);
-        }
-    }
-    (vertices, indices)
 }
 
 /// A depth-tested pipeline drawing into the radiance and range targets.
@@ -1129,7 +763,7 @@ fn mesh_pipeline(
     module: &wgpu::ShaderModule,
     (vs, fs): (&str, &str),
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-    constants: &[(&str, f64)],
+    (constants, depth_compare): (&[(&str, f64)], wgpu::CompareFunction),
 ) -> wgpu::RenderPipeline {
     let options = || wgpu::PipelineCompilationOptions {
         constants,
@@ -1151,7 +785,7 @@ fn mesh_pipeline(
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_compare: Some(depth_compare),
             stencil: Default::default(),
             bias: Default::default(),
         }),
@@ -1170,7 +804,7 @@ fn mesh_pipeline(
 impl Renderer {
     /// A bind group of the frame uniform and one more uniform, for the
     /// passes that share the two-uniform layout (surface, snow).
-    fn frame_and(
+    pub(crate) fn frame_and(
         &self,
         frame: &wgpu::Buffer,
         other: &wgpu::Buffer,
@@ -1191,70 +825,55 @@ impl Renderer {
             ],
         })
     }
-
-    /// Maps a readback buffer and returns its rows without the padding.
-    fn read_rows(
-        &self,
-        buffer: &wgpu::Buffer,
-        row: u32,
-        used: u32,
-        height: u32,
-    ) -> Result<Vec<u8>, RenderError> {
-        let slice = buffer.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        self.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(format!("{e:?}")))?;
-        let mut out = Vec::with_capacity((used * height) as usize);
-        for y in 0..height {
-            let start = (y * row) as usize;
-            out.extend_from_slice(&data[start..start + used as usize]);
-        }
-        Ok(out)
-    }
 }
 
-/// A buffer initialised with `contents`.
-fn upload(
+/// The post pass writing to `format` (8-bit, the shader encodes sRGB).
+fn post_pipeline_for(
     device: &wgpu::Device,
-    label: Option<&str>,
-    contents: &[u8],
-    usage: wgpu::BufferUsages,
-) -> wgpu::Buffer {
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label,
-        contents,
-        usage,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("post"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_post"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_post"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &[("ENCODE_SRGB", if format.is_srgb() { 0.0 } else { 1.0 })],
+                ..Default::default()
+            },
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
     })
 }
 
-/// A depth-only render pass that clears `view` to the far plane.
-fn depth_pass<'e>(
-    encoder: &'e mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    label: &str,
-) -> wgpu::RenderPass<'e> {
-    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[],
-        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view,
-            depth_ops: Some(wgpu::Operations {
-                load: wgpu::LoadOp::Clear(1.0),
-                store: wgpu::StoreOp::Store,
-            }),
-            stencil_ops: None,
-        }),
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
+impl Renderer {
+    /// A post pipeline for another output format (a window's swapchain);
+    /// the offscreen display format has one built in.
+    pub(crate) fn post_pipeline_for_format(
+        &self,
+        format: wgpu::TextureFormat,
+    ) -> wgpu::RenderPipeline {
+        post_pipeline_for(
+            &self.device,
+            &self.post_pipeline_layout,
+            &self.post_module,
+            format,
+        )
+    }
 }
 
 /// The WGSL of every pass, as the renderer compiles it.
@@ -1355,19 +974,4 @@ impl Renderer {
 /// e^(−c r) at green falls under 1/1000 of itself (r = 6.9/c = 1.5 V).
 pub fn draw_range_m(water: &WaterOptics) -> f32 {
     (1000f64.ln() / water.attenuation_rgb[1]) as f32
-}
-
-/// True when some part of the mesh's bounding sphere is within `range` of
-/// `eye`.
-fn within_range(mesh: &crate::scene::RenderMesh, eye: Vec3, range: f32) -> bool {
-    if !range.is_finite() {
-        return true;
-    }
-    let (lo, hi) = mesh.positions.iter().fold(
-        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    let centre = 0.5 * (lo + hi);
-    let radius = 0.5 * lo.distance(hi);
-    eye.distance(centre) - radius <= range
 }

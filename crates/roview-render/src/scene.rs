@@ -1,5 +1,7 @@
 //! The plain scene description the renderer draws: no rapier, no sim.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 use roview_ocean::{GerstnerSwell, WaterOptics};
 
@@ -20,6 +22,10 @@ pub enum Material {
     Black = 5,
     /// White paint (draft marks, names).
     WhitePaint = 6,
+    /// The vehicle's black HDPE frame and thruster pods.
+    Frame = 7,
+    /// Yellow syntactic foam and the yellow umbilical jacket.
+    Buoyancy = 8,
 }
 
 /// A triangle mesh in world coordinates.
@@ -35,6 +41,32 @@ pub struct RenderMesh {
     pub triangles: Vec<[u32; 3]>,
     /// What it is made of.
     pub material: Material,
+}
+
+impl RenderMesh {
+    /// A flat-shaded mesh from triangles over shared points (each triangle
+    /// gets its own corners and face normal), for small props whose
+    /// tessellation has no normals of its own.
+    pub fn flat(points: &[Vec3], triangles: &[[u32; 3]], material: Material) -> Self {
+        let mut positions = Vec::with_capacity(triangles.len() * 3);
+        let mut normals = Vec::with_capacity(triangles.len() * 3);
+        let mut out = Vec::with_capacity(triangles.len());
+        for t in triangles {
+            let [a, b, c] = t.map(|i| points.get(i as usize).copied().unwrap_or(Vec3::ZERO));
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            let base = positions.len() as u32;
+            positions.extend([a, b, c]);
+            normals.extend([n; 3]);
+            out.push([base, base + 1, base + 2]);
+        }
+        Self {
+            niche: vec![0.0; positions.len()],
+            positions,
+            normals,
+            triangles: out,
+            material,
+        }
+    }
 }
 
 /// A pinhole camera.
@@ -66,11 +98,13 @@ pub struct Lamp {
 /// Quality presets, for lower-end machines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quality {
-    /// No in-water beams, 256² shadow maps without filtering.
+    /// No in-water beams, 256² shadow maps without filtering, the scene
+    /// drawn at half the output's width and height.
     Low,
-    /// Beams in 8 steps, 512² shadow maps, 3×3 PCF.
+    /// Beams in 8 steps, 512² shadow maps, 3×3 PCF, the scene at 3/4 of
+    /// the output's width and height.
     Medium,
-    /// Beams in 16 steps, 1024² shadow maps, 5×5 PCF.
+    /// Beams in 16 steps, 1024² shadow maps, 5×5 PCF, full resolution.
     High,
 }
 
@@ -81,6 +115,18 @@ impl Quality {
             Self::Low => (0, 256, 0),
             Self::Medium => (8, 512, 1),
             Self::High => (16, 1024, 2),
+        }
+    }
+
+    /// Scale of the scene's internal resolution against the output's, per
+    /// axis, on the product's display paths (post upsamples; the fouling
+    /// and the haze are low-frequency, and grain and blur hide the rest).
+    /// Tools and tests (`Renderer::render`) always draw at full size.
+    pub fn render_scale(self) -> f32 {
+        match self {
+            Self::Low => 0.5,
+            Self::Medium => 0.75,
+            Self::High => 1.0,
         }
     }
 }
@@ -126,8 +172,10 @@ pub enum View {
 pub struct RenderScene {
     /// The camera.
     pub camera: Camera,
-    /// The meshes.
-    pub meshes: Vec<RenderMesh>,
+    /// The meshes. Shared: the renderer keeps each one's GPU buffers for
+    /// as long as some scene holds the `Arc`, so static geometry is
+    /// uploaded once; a mesh that changes is a new `Arc`.
+    pub meshes: Vec<Arc<RenderMesh>>,
     /// The water's optics (visibility).
     pub water: WaterOptics,
     /// Sea level, world y, m.
@@ -156,6 +204,9 @@ pub struct RenderScene {
     pub side_lamps: Vec<Lamp>,
     /// Side-lamp shadows.
     pub shadows: bool,
+    /// The lamps' beams in the water (in-scatter), where the quality has
+    /// beam steps.
+    pub beams: bool,
     /// Quality preset.
     pub quality: Quality,
     /// Level of Fouling, 0–5.
@@ -188,6 +239,7 @@ impl RenderScene {
             lamp: None,
             side_lamps: Vec::new(),
             shadows: true,
+            beams: true,
             quality: Quality::Medium,
             fouling_lof: 0,
             view: View::Final,
@@ -196,38 +248,11 @@ impl RenderScene {
 }
 
 /// A closed axis-aligned box as a render mesh.
-pub fn box_render_mesh(centre: Vec3, half: Vec3, material: Material) -> RenderMesh {
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut triangles = Vec::new();
-    let faces: [(Vec3, Vec3, Vec3); 6] = [
-        (Vec3::X, Vec3::Y, Vec3::Z),
-        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
-        (Vec3::Y, Vec3::Z, Vec3::X),
-        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
-        (Vec3::Z, Vec3::X, Vec3::Y),
-        (Vec3::NEG_Z, Vec3::Y, Vec3::X),
-    ];
-    for (n, u, v) in faces {
-        let base = positions.len() as u32;
-        for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-            positions.push(centre + (n + u * su + v * sv) * half);
-            normals.push(n);
-        }
-        // Counter-clockwise seen along −n when u × v = n.
-        if u.cross(v).dot(n) > 0.0 {
-            triangles.push([base, base + 1, base + 2]);
-            triangles.push([base, base + 2, base + 3]);
-        } else {
-            triangles.push([base, base + 2, base + 1]);
-            triangles.push([base, base + 3, base + 2]);
-        }
-    }
-    RenderMesh {
-        niche: vec![0.0; positions.len()],
-        positions,
-        normals,
-        triangles,
+pub fn box_render_mesh(centre: Vec3, half: Vec3, material: Material) -> Arc<RenderMesh> {
+    Arc::new(crate::vehicle_scene::oriented_box(
+        centre,
+        half,
+        glam::Quat::IDENTITY,
         material,
-    }
+    ))
 }

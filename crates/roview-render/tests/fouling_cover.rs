@@ -95,7 +95,7 @@ fn fouling_seeks_niches_and_the_keel() {
         material: Material::PaintedSteel,
     };
     let mut scene = RenderScene::open_water(35.0);
-    scene.meshes = vec![plate(-1.6, 1.0), plate(1.6, 0.0)];
+    scene.meshes = vec![plate(-1.6, 1.0).into(), plate(1.6, 0.0).into()];
     scene.camera = Camera {
         position: Vec3::new(0.0, -4.0, 6.0),
         forward: Vec3::NEG_Z,

@@ -42,7 +42,7 @@ fn a_broken_edit_keeps_the_last_good_pipeline() {
     std::fs::write(&scene_path, &good).unwrap();
     let backdrop = dir.path().join("scene.wgsl");
     let edited = good.replace(
-        "out.radiance = vec4<f32>(frame.veil.rgb + beam, 1.0);",
+        "out.radiance = vec4<f32>(frame.veil.rgb, 1.0);",
         "out.radiance = vec4<f32>(1.0, 0.0, 0.0, 1.0);",
     );
     assert_ne!(edited, good, "the edit must hit the backdrop");

@@ -35,7 +35,7 @@ pub use obstacle::ObstacleSpec;
 /// The frame conventions, re-exported from the ocean crate where they live.
 pub use roview_ocean::frames;
 pub use roview_tether::{Reel, Tether, TetherParameters, TetherState};
-pub use run::{CommandCursor, RunSummary, run, simulate};
+pub use run::{CommandCursor, RunSummary, run, run_observed, simulate};
 pub use scenario::{RenderSettings, Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
 pub use sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};

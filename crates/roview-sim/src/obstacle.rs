@@ -84,4 +84,55 @@ impl ObstacleSpec {
             }
         }
     }
+
+    /// The obstacle's surface as world-frame triangles, tessellated from
+    /// the very shape the colliders use (so what is drawn is what the
+    /// vehicle and the umbilical hit): 24 sides round piles and beams.
+    pub fn triangles(&self) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let (pose, shape) = self.shape();
+        let (local, triangles) = if let Some(c) = shape.as_cylinder() {
+            c.to_trimesh(24)
+        } else if let Some(c) = shape.as_capsule() {
+            c.to_trimesh(24, 8)
+        } else if let Some(c) = shape.as_cuboid() {
+            c.to_trimesh()
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let world = local.into_iter().map(|p| pose * p).collect();
+        (world, triangles)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drawn_triangles_lie_on_the_collider() {
+        let pile = ObstacleSpec::Pile {
+            position_m: [2.0, -14.0, -8.0],
+            radius_m: 0.4,
+            height_m: 14.0,
+        };
+        let (points, triangles) = pile.triangles();
+        assert!(!triangles.is_empty());
+        let (lo, hi) = points.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+        assert!((lo + 14.0).abs() < 1e-4 && hi.abs() < 1e-4, "y {lo}..{hi}");
+        for p in &points {
+            let r = Vec3::new(p.x - 2.0, 0.0, p.z + 8.0).length();
+            assert!(r <= 0.4 + 1e-4, "radius {r}");
+        }
+        let plate = ObstacleSpec::Plate {
+            center_m: [0.0, -3.0, 5.0],
+            size_m: [4.0, 2.0, 0.1],
+            heading_deg: 90.0,
+        };
+        let (points, _) = plate.triangles();
+        for p in &points {
+            assert!((p.x.abs() - 2.0).abs() < 1e-4 && (p.y + 3.0).abs() <= 1.0 + 1e-4);
+        }
+    }
 }

@@ -1,0 +1,813 @@
+//! The frame's passes in their fixed order, and the public ways to run
+//! them: shadow maps → depth prepass → scene (meshes, sea surface, open
+//! water backdrop, marine snow) → beams at half resolution → beam
+//! composite → post. Every path (the full readback tools and tests use,
+//! the display readback of the product, the window, the mirror camera)
+//! encodes the same graph.
+
+use glam::Vec3;
+use roview_ocean::WaterOptics;
+
+use crate::renderer::{
+    Frame, LampsUniform, MAX_WAVES, POST_BLUR, POST_GRAIN, POST_VIGNETTE, PostUniform, RenderError,
+    Renderer, SNOW_BOX_HALF_M, SNOW_SPECK_RADIUS_M, SNOW_SPECKS_CLEAR, SURFACE_HALF_EXTENT_M,
+    SURFACE_SPACING_M, SideLampUniform, SnowUniform, WavesUniform, draw_range_m,
+};
+use crate::resources::{BEAM_DIVISOR, GpuMesh, Readback, Resources, TargetKey, Targets, upload};
+use crate::scene::{RenderScene, View};
+
+/// A frame as the product shows it: 8-bit sRGB RGBA after post, at the
+/// asked size (the scene itself drawn at the quality's render scale).
+#[derive(Clone, Debug)]
+pub struct DisplayFrame {
+    /// Width, px.
+    pub width: u32,
+    /// Height, px.
+    pub height: u32,
+    /// sRGB RGBA, row-major from the top.
+    pub rgba: Vec<u8>,
+    /// GPU time of the frame's passes, ms, where the adapter has
+    /// timestamp queries.
+    pub gpu_ms: Option<f64>,
+    /// Meshes drawn (after range-limited culling).
+    pub meshes_drawn: usize,
+}
+
+/// Where the post pass writes, if anywhere.
+pub(crate) enum PostTo<'a> {
+    /// No post (the linear radiance is what is wanted).
+    Nowhere,
+    /// The offscreen display texture of the targets.
+    Offscreen,
+    /// Another view (a window's swapchain texture) of this format and size.
+    View(&'a wgpu::TextureView, wgpu::TextureFormat),
+}
+
+/// Where and how the post pass writes.
+struct PostOutput<'a> {
+    view: &'a wgpu::TextureView,
+    pipeline: &'a wgpu::RenderPipeline,
+    size: (u32, u32),
+}
+
+/// Internal scene size for an output size at a render scale.
+pub(crate) fn scaled(width: u32, height: u32, scale: f32) -> (u32, u32) {
+    let s = |v: u32| ((v as f32 * scale).round() as u32).clamp(1, v.max(1));
+    (s(width), s(height))
+}
+
+impl Renderer {
+    /// Renders the scene offscreen at `width × height` at full resolution
+    /// and reads back the linear radiance, the range and (with post) the
+    /// display image: the path of tools and tests.
+    pub fn render(
+        &self,
+        scene: &RenderScene,
+        width: u32,
+        height: u32,
+    ) -> Result<Frame, RenderError> {
+        let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
+        let key = (width, height, width, height);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let with_post = scene.post && scene.view == View::Final;
+        let post = if with_post {
+            PostTo::Offscreen
+        } else {
+            PostTo::Nowhere
+        };
+        let meshes_drawn = self.encode(&mut res, &mut encoder, scene, key, post, true);
+        let t = res.targets(key);
+        let radiance = Readback::encode(&self.device, &mut encoder, &t.radiance, 8);
+        let range = Readback::encode(&self.device, &mut encoder, &t.range, 4);
+        let display =
+            with_post.then(|| Readback::encode(&self.device, &mut encoder, &t.display, 4));
+        self.queue.submit([encoder.finish()]);
+        let read = |r: &Readback| r.wait_rows(&self.device).map_err(RenderError::Readback);
+        let radiance = read(&radiance)?
+            .chunks_exact(8)
+            .map(|b| {
+                let h = |i: usize| half::f16::from_le_bytes([b[i], b[i + 1]]).to_f32();
+                [h(0), h(2), h(4), h(6)]
+            })
+            .collect();
+        let range_m = read(&range)?
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        let display = display.as_ref().map(read).transpose()?;
+        let gpu_ms = self
+            .timestamps
+            .as_ref()
+            .and_then(|t| t.read_ms(&self.device));
+        Ok(Frame {
+            width,
+            height,
+            radiance,
+            range_m,
+            display,
+            meshes_drawn,
+            gpu_ms,
+        })
+    }
+
+    /// Renders what the product shows at `width × height`: the scene at
+    /// the quality preset's render scale, always through post (tone map;
+    /// the grade, blur, grain and vignette when the scene asks for post),
+    /// and reads back only the 8-bit image.
+    pub fn render_display(
+        &self,
+        scene: &RenderScene,
+        width: u32,
+        height: u32,
+    ) -> Result<DisplayFrame, RenderError> {
+        let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
+        let key = self.display_key(scene, width, height);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let meshes_drawn =
+            self.encode(&mut res, &mut encoder, scene, key, PostTo::Offscreen, false);
+        let display = Readback::encode(&self.device, &mut encoder, &res.targets(key).display, 4);
+        self.queue.submit([encoder.finish()]);
+        let rgba = display
+            .wait_rows(&self.device)
+            .map_err(RenderError::Readback)?;
+        Ok(DisplayFrame {
+            width,
+            height,
+            rgba,
+            gpu_ms: self
+                .timestamps
+                .as_ref()
+                .and_then(|t| t.read_ms(&self.device)),
+            meshes_drawn,
+        })
+    }
+
+    /// Renders the product view into `view` (a window's swapchain texture
+    /// of `format`, `width × height`) and submits; returns meshes drawn.
+    pub fn render_to_view(
+        &self,
+        scene: &RenderScene,
+        view: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+        width: u32,
+        height: u32,
+    ) -> usize {
+        let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
+        let key = self.display_key(scene, width, height);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let drawn = self.encode(
+            &mut res,
+            &mut encoder,
+            scene,
+            key,
+            PostTo::View(view, format),
+            false,
+        );
+        self.queue.submit([encoder.finish()]);
+        drawn
+    }
+
+    /// Meshes held on the GPU between frames.
+    pub fn meshes_cached(&self) -> usize {
+        self.res
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .mesh_count()
+    }
+
+    /// The device and queue, for a window's surface.
+    pub fn device(&self) -> (&wgpu::Device, &wgpu::Queue) {
+        (&self.device, &self.queue)
+    }
+
+    pub(crate) fn display_key(&self, scene: &RenderScene, width: u32, height: u32) -> TargetKey {
+        let (w, h) = scaled(width, height, scene.quality.render_scale());
+        (w, h, width, height)
+    }
+
+    /// Encodes every pass of one frame into the targets for `key`, and the
+    /// post pass to `post`. Returns the meshes drawn.
+    pub(crate) fn encode(
+        &self,
+        res: &mut Resources,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &RenderScene,
+        key: TargetKey,
+        post: PostTo<'_>,
+        linear_readback: bool,
+    ) -> usize {
+        let device = &self.device;
+        res.sync_meshes(device, &scene.meshes);
+        res.ensure_targets(device, key);
+        let (_, map_size, _) = scene.quality.settings();
+        let shadows = scene.shadows && !scene.side_lamps.is_empty();
+        res.ensure_shadow_maps(device, if shadows { map_size } else { 1 });
+        let post_pipeline = match post {
+            PostTo::View(_, format) => Some(
+                res.post_pipeline(format, || self.post_pipeline_for_format(format))
+                    .clone(),
+            ),
+            _ => None,
+        };
+        if res.grid.is_none() {
+            let (grid, indices) = surface_grid();
+            res.grid = Some((
+                upload(
+                    device,
+                    Some("surface grid"),
+                    bytemuck::cast_slice(&grid),
+                    wgpu::BufferUsages::VERTEX,
+                ),
+                upload(
+                    device,
+                    Some("surface grid"),
+                    bytemuck::cast_slice(&indices),
+                    wgpu::BufferUsages::INDEX,
+                ),
+                indices.len() as u32,
+            ));
+        }
+        let res = &*res;
+        let targets = res.targets(key);
+        let (width, height) = (key.0, key.1);
+        if let Some(t) = &self.timestamps {
+            t.mark(encoder, 0);
+        }
+        let uniform = Self::uniform(scene, width, height);
+        let ubuf = upload(
+            device,
+            Some("frame"),
+            bytemuck::bytes_of(&uniform),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &self.bind_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: ubuf.as_entire_binding(),
+            }],
+        });
+        let underwater = scene.camera.position.y < scene.sea_level_y;
+        let range_limit = if underwater {
+            draw_range_m(&scene.water)
+        } else {
+            f32::INFINITY
+        };
+        // Range-limited drawing: what lies wholly beyond the water's draw
+        // range cannot show, so murkier water draws less.
+        let meshes: Vec<&GpuMesh> = scene
+            .meshes
+            .iter()
+            .filter_map(|m| res.mesh(m))
+            .filter(|m| within_range(m, scene.camera.position, range_limit))
+            .collect();
+
+        let waves = waves_uniform(scene);
+        let wbuf = upload(
+            device,
+            Some("waves"),
+            bytemuck::bytes_of(&waves),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let surface_bind = self.frame_and(&ubuf, &wbuf, "surface");
+        let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
+            / (WaterOptics::RANGE_M.1 - WaterOptics::RANGE_M.0))
+            .clamp(0.0, 1.0) as f32;
+        // Marine snow: denser as the water turns murky.
+        let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
+        let drift = scene.current_mps * scene.time_s as f32;
+        let snow = SnowUniform {
+            drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
+            size: [SNOW_SPECK_RADIUS_M, 0.0, 0.0, 0.0],
+        };
+        let sbuf = upload(
+            device,
+            Some("snow"),
+            bytemuck::bytes_of(&snow),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let snow_bind = self.frame_and(&ubuf, &sbuf, "snow");
+
+        let background = if scene.view == View::Final && underwater {
+            wgpu::Color {
+                r: uniform.veil[0] as f64,
+                g: uniform.veil[1] as f64,
+                b: uniform.veil[2] as f64,
+                a: 1.0,
+            }
+        } else if scene.view == View::Final {
+            wgpu::Color {
+                r: 0.55,
+                g: 0.65,
+                b: 0.8,
+                a: 1.0,
+            }
+        } else {
+            wgpu::Color::BLACK
+        };
+        let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
+        let (beam_steps, _, _) = scene.quality.settings();
+        let beams = scene.beams && lit && underwater && beam_steps > 0 && scene.view == View::Final;
+        let lamps_bind = self.shadow_passes(encoder, scene, &meshes, beams, res);
+        {
+            let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
+            pass.set_pipeline(&self.prepass_pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            draw_meshes(&mut pass, &meshes);
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[
+                    Some(color_attachment(
+                        &targets.radiance_view,
+                        wgpu::LoadOp::Clear(background),
+                    )),
+                    Some(color_attachment(
+                        &targets.range_view,
+                        wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    )),
+                ],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(if lit {
+                &self.pipeline
+            } else {
+                &self.unlit_pipeline
+            });
+            pass.set_bind_group(0, &bind, &[]);
+            pass.set_bind_group(1, &lamps_bind, &[]);
+            draw_meshes(&mut pass, &meshes);
+            if scene.surface
+                && let Some((vb, ib, n)) = &res.grid
+            {
+                pass.set_pipeline(&self.surface_pipeline);
+                pass.set_bind_group(0, &surface_bind, &[]);
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*n, 0, 0..1);
+            }
+            pass.set_pipeline(if lit {
+                &self.backdrop_pipeline
+            } else {
+                &self.unlit_backdrop_pipeline
+            });
+            pass.set_bind_group(0, &bind, &[]);
+            pass.set_bind_group(1, &lamps_bind, &[]);
+            pass.draw(0..3, 0..1);
+            if scene.snow && scene.view == View::Final && underwater {
+                pass.set_pipeline(&self.snow_pipeline);
+                pass.set_bind_group(0, &snow_bind, &[]);
+                pass.draw(0..3, 0..specks);
+            }
+        }
+        // The product's paths add the beams in post (one full-size pass
+        // fewer); the linear readback gets them composited into the
+        // radiance.
+        let beams_in_post = beams && !matches!(post, PostTo::Nowhere) && !linear_readback;
+        if beams {
+            self.beam_pass(encoder, targets, &bind, &lamps_bind);
+            if !beams_in_post {
+                self.beam_composite(encoder, targets, &bind, &lamps_bind);
+            }
+        }
+        let post_view = match post {
+            PostTo::Nowhere => None,
+            PostTo::Offscreen => Some((&targets.display_view, &self.post_pipeline)),
+            PostTo::View(view, _) => Some((view, post_pipeline.as_ref().expect("made above"))),
+        };
+        if let Some((view, pipeline)) = post_view {
+            let beam_gain = if beams_in_post { 1.0 } else { 0.0 };
+            let out = PostOutput {
+                view,
+                pipeline,
+                size: (key.2, key.3),
+            };
+            self.post_pass(encoder, scene, targets, out, beam_gain);
+        }
+        if let Some(t) = &self.timestamps {
+            t.mark(encoder, 1);
+            t.resolve(encoder);
+        }
+        meshes.len()
+    }
+
+    /// The beams at reduced resolution from the scene's range.
+    fn beam_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        frame: &wgpu::BindGroup,
+        lamps: &wgpu::BindGroup,
+    ) {
+        let device = &self.device;
+        let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("beam inputs"),
+            layout: &self.beam_in_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&targets.range_view),
+            }],
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("beams"),
+                color_attachments: &[Some(color_attachment(
+                    &targets.beam_view,
+                    wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                ))],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.beam_pipeline);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(1, lamps, &[]);
+            pass.set_bind_group(2, &inputs, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+
+    /// Adds the beams to the radiance with a bilinear upsample.
+    fn beam_composite(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        frame: &wgpu::BindGroup,
+        lamps: &wgpu::BindGroup,
+    ) {
+        let device = &self.device;
+        let composite = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("beam composite"),
+            layout: &self.composite_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&targets.beam_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.linear_sampler),
+                },
+            ],
+        });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("beam composite"),
+            color_attachments: &[Some(color_attachment(
+                &targets.radiance_view,
+                wgpu::LoadOp::Load,
+            ))],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.composite_pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, lamps, &[]);
+        pass.set_bind_group(2, &composite, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Post: exposure and tone map always; the grade, blur, grain and
+    /// vignette when the scene asks for post. Upsamples the radiance to
+    /// the output size.
+    fn post_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &RenderScene,
+        targets: &Targets,
+        out: PostOutput<'_>,
+        beam_gain: f32,
+    ) {
+        let PostOutput {
+            view,
+            pipeline,
+            size: (out_w, out_h),
+        } = out;
+        let device = &self.device;
+        let effects = if scene.post { 1.0 } else { 0.0 };
+        let uniform = PostUniform {
+            params: [
+                scene.exposure,
+                POST_BLUR * effects,
+                POST_GRAIN * effects,
+                POST_VIGNETTE * effects,
+            ],
+            extra: [
+                (scene.time_s.fract() * 97.0) as f32,
+                effects,
+                out_w as f32,
+                out_h as f32,
+            ],
+            beams: [beam_gain, 0.0, 0.0, 0.0],
+        };
+        let pbuf = upload(
+            device,
+            Some("post"),
+            bytemuck::bytes_of(&uniform),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("post"),
+            layout: &self.post_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&targets.radiance_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: pbuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.linear_sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&targets.beam_view),
+                },
+            ],
+        });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("post"),
+            color_attachments: &[Some(color_attachment(
+                view,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            ))],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Renders each side lamp's shadow map and returns the scene pass's
+    /// lamp bind group (a 1×1 cleared map when there is nothing to shadow).
+    fn shadow_passes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &RenderScene,
+        meshes: &[&GpuMesh],
+        beams: bool,
+        res: &Resources,
+    ) -> wgpu::BindGroup {
+        let device = &self.device;
+        let (steps, map_size, pcf) = scene.quality.settings();
+        let shadows = scene.shadows && !scene.side_lamps.is_empty();
+        let size = if shadows { map_size } else { 1 };
+        let maps = res.shadow_maps(size);
+        let mut uniform = LampsUniform {
+            side: [SideLampUniform {
+                view_proj: glam::Mat4::IDENTITY.to_cols_array_2d(),
+                position: [0.0; 4],
+                axis: [0.0, 0.0, -1.0, 1.0],
+            }; 2],
+            quality: [
+                if beams { steps as f32 } else { 0.0 },
+                1.0 / size as f32,
+                pcf as f32,
+                if shadows { 1.0 } else { 0.0 },
+            ],
+            scattering: {
+                let b = scene.water.scattering_rgb;
+                [b[0] as f32, b[1] as f32, b[2] as f32, BEAM_DIVISOR as f32]
+            },
+        };
+        for (i, lamp) in scene.side_lamps.iter().take(2).enumerate() {
+            let axis = lamp.axis.normalize();
+            let up = if axis.y.abs() > 0.95 {
+                Vec3::X
+            } else {
+                Vec3::Y
+            };
+            let view = glam::camera::rh::view::look_to_mat4(lamp.position, axis, up);
+            let fov = (2.0 * lamp.half_angle_deg + 10.0).min(170.0).to_radians();
+            let proj = glam::camera::rh::proj::directx::perspective(fov, 1.0, 0.05, 80.0);
+            let view_proj = proj * view;
+            uniform.side[i] = SideLampUniform {
+                view_proj: view_proj.to_cols_array_2d(),
+                position: [
+                    lamp.position.x,
+                    lamp.position.y,
+                    lamp.position.z,
+                    lamp.intensity,
+                ],
+                axis: [
+                    axis.x,
+                    axis.y,
+                    axis.z,
+                    lamp.half_angle_deg.to_radians().cos(),
+                ],
+            };
+            if !shadows {
+                continue;
+            }
+            let vbuf = upload(
+                device,
+                Some("shadow view"),
+                bytemuck::cast_slice(&view_proj.to_cols_array()),
+                wgpu::BufferUsages::UNIFORM,
+            );
+            let vbind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadow view"),
+                layout: &self.shadow_view_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: vbuf.as_entire_binding(),
+                }],
+            });
+            let layer = maps.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: i as u32,
+                array_layer_count: Some(1),
+                ..Default::default()
+            });
+            let mut pass = depth_pass(encoder, &layer, "shadow");
+            pass.set_pipeline(&self.shadow_pipeline);
+            pass.set_bind_group(0, &vbind, &[]);
+            draw_meshes(&mut pass, meshes);
+        }
+        if !shadows {
+            // Clear both layers so the bound map is defined.
+            for i in 0..2u32 {
+                let layer = maps.create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: i,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
+                depth_pass(encoder, &layer, "shadow clear");
+            }
+        }
+        let ubuf = upload(
+            device,
+            Some("lamps"),
+            bytemuck::bytes_of(&uniform),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let array_view = maps.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lamps"),
+            layout: &self.lamps_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: ubuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&array_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(if pcf == 0 {
+                        &self.hard_shadow_sampler
+                    } else {
+                        &self.shadow_sampler
+                    }),
+                },
+            ],
+        })
+    }
+}
+
+fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh]) {
+    for m in meshes {
+        pass.set_vertex_buffer(0, m.vertices.slice(..));
+        pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..m.index_count, 0, 0..1);
+    }
+}
+
+fn color_attachment<'a>(
+    view: &'a wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPassColorAttachment<'a> {
+    wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load,
+            store: wgpu::StoreOp::Store,
+        },
+    }
+}
+
+/// The swell's components for the GPU, phases reduced to φ − ω t mod 2π
+/// in f64 so long runs keep their precision in f32, and the surface grid's
+/// origin snapped to its spacing round the camera (so the grid does not
+/// swim as the camera moves).
+fn waves_uniform(scene: &RenderScene) -> WavesUniform {
+    let snap = |v: f32| (v / SURFACE_SPACING_M).round() * SURFACE_SPACING_M;
+    let mut u = WavesUniform {
+        info: [
+            0.0,
+            scene.sea_level_y,
+            snap(scene.camera.position.x),
+            snap(scene.camera.position.z),
+        ],
+        shape: [[0.0; 4]; MAX_WAVES],
+        direction: [[0.0; 4]; MAX_WAVES],
+        sky: [
+            0.75 * scene.daylight,
+            0.85 * scene.daylight,
+            1.0 * scene.daylight,
+            0.0,
+        ],
+    };
+    let waves = &scene.swell.waves;
+    u.info[0] = waves.len().min(MAX_WAVES) as f32;
+    for (i, w) in waves.iter().take(MAX_WAVES).enumerate() {
+        let phase =
+            (w.phase_rad - w.angular_frequency() * scene.time_s).rem_euclid(std::f64::consts::TAU);
+        u.shape[i] = [
+            w.amplitude_m as f32,
+            w.wavenumber() as f32,
+            w.steepness as f32,
+            phase as f32,
+        ];
+        let d = glam::DVec2::from(w.direction_xz).normalize_or_zero();
+        u.direction[i] = [d.x as f32, d.y as f32, 0.0, 0.0];
+    }
+    u
+}
+
+/// Rest positions of the surface grid relative to its origin (which the
+/// waves uniform carries): 0.5 m apart under the camera, where the
+/// triangles stay within a millimetre of the analytic surface, widening
+/// quadratically to 2 m at the 40 m edge, where the water hides the
+/// difference. Half the vertices of a uniform grid.
+fn surface_grid() -> (Vec<[f32; 2]>, Vec<u32>) {
+    let n = (SURFACE_HALF_EXTENT_M / SURFACE_SPACING_M / 2.0) as i32;
+    let k = n as f32;
+    let at = |i: i32| {
+        let u = i as f32;
+        SURFACE_SPACING_M * u * (1.0 + (u / k).powi(2))
+    };
+    let side = (2 * n + 1) as u32;
+    let mut vertices = Vec::with_capacity((side * side) as usize);
+    for j in -n..=n {
+        for i in -n..=n {
+            vertices.push([at(i), at(j)]);
+        }
+    }
+    let cells = side - 1;
+    let mut indices = Vec::with_capacity((cells * cells * 6) as usize);
+    for j in 0..cells {
+        for i in 0..cells {
+            let a = j * side + i;
+            indices.extend_from_slice(&[a, a + side, a + 1, a + 1, a + side, a + side + 1]);
+        }
+    }
+    (vertices, indices)
+}
+
+/// A depth-only render pass that clears `view` to the far plane.
+pub(crate) fn depth_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// True when some part of the mesh's bounding sphere is within `range` of
+/// `eye`.
+fn within_range(mesh: &GpuMesh, eye: Vec3, range: f32) -> bool {
+    !range.is_finite() || eye.distance(mesh.centre) - mesh.radius <= range
+}

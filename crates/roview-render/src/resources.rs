@@ -1,0 +1,432 @@
+//! GPU resources that live across frames: the meshes' vertex and index
+//! buffers (uploaded once per mesh, keyed by the scene's `Arc`), the
+//! render targets per size, the surface grid, and the timestamp queries.
+//! Re-creating these every frame cost more than the drawing on lavapipe.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Weak};
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::scene::RenderMesh;
+
+/// Radiance in half floats: blendable and filterable everywhere (the beam
+/// composite adds into it, post samples it bilinearly), and 11 bits of
+/// mantissa are far finer than the 8-bit display or the contrast tests.
+pub(crate) const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub(crate) const RANGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The in-water beams, drawn at a quarter of the width and height
+/// (`BEAM_DIVISOR`): they are smooth but for silhouettes, which post blurs.
+pub(crate) const BEAM_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Display format the offscreen post pass writes: 8-bit sRGB, encoded on
+/// store (the bytes read back are sRGB).
+pub(crate) const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The beams' resolution divisor per axis.
+pub(crate) const BEAM_DIVISOR: u32 = 4;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub attributes: [f32; 2],
+}
+
+/// One mesh on the GPU and its bounding sphere.
+pub(crate) struct GpuMesh {
+    /// Keeps the allocation (not the mesh) alive, so the address key
+    /// cannot be reused by another mesh while this entry exists.
+    owner: Weak<RenderMesh>,
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+    pub centre: Vec3,
+    pub radius: f32,
+}
+
+/// The offscreen targets for one internal size and one display size.
+pub(crate) struct Targets {
+    pub radiance: wgpu::Texture,
+    pub radiance_view: wgpu::TextureView,
+    pub range: wgpu::Texture,
+    pub range_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+    pub beam_view: wgpu::TextureView,
+    pub display: wgpu::Texture,
+    pub display_view: wgpu::TextureView,
+}
+
+/// Sizes a set of targets is made for: (internal w, h, display w, h).
+pub(crate) type TargetKey = (u32, u32, u32, u32);
+
+/// Most target sets kept (a window, the mirror camera and a snapshot size
+/// at once); beyond it the least recently used is dropped.
+const MAX_TARGET_SETS: usize = 4;
+
+/// Everything the renderer keeps between frames.
+#[derive(Default)]
+pub(crate) struct Resources {
+    meshes: HashMap<usize, GpuMesh>,
+    targets: Vec<(TargetKey, Targets)>,
+    post_pipelines: Vec<(wgpu::TextureFormat, wgpu::RenderPipeline)>,
+    /// The two side lamps' shadow maps, per map size.
+    shadow_maps: Vec<(u32, wgpu::Texture)>,
+    pub grid: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
+}
+
+impl Resources {
+    /// Uploads the meshes not yet on the GPU and forgets those the scene
+    /// no longer holds anywhere.
+    pub fn sync_meshes(&mut self, device: &wgpu::Device, meshes: &[Arc<RenderMesh>]) {
+        self.meshes.retain(|_, m| m.owner.strong_count() > 0);
+        for mesh in meshes {
+            let key = Arc::as_ptr(mesh) as usize;
+            if self.meshes.contains_key(&key) || mesh.triangles.is_empty() {
+                continue;
+            }
+            self.meshes.insert(key, upload_mesh(device, mesh));
+        }
+    }
+
+    /// The GPU copy of a mesh `sync_meshes` has seen.
+    pub fn mesh(&self, mesh: &Arc<RenderMesh>) -> Option<&GpuMesh> {
+        self.meshes.get(&(Arc::as_ptr(mesh) as usize))
+    }
+
+    /// Meshes held on the GPU now.
+    pub fn mesh_count(&self) -> usize {
+        self.meshes.len()
+    }
+
+    /// Makes the targets for these sizes on first use (and marks them the
+    /// most recently used).
+    pub fn ensure_targets(&mut self, device: &wgpu::Device, key: TargetKey) {
+        if let Some(i) = self.targets.iter().position(|(k, _)| *k == key) {
+            let entry = self.targets.remove(i);
+            self.targets.push(entry);
+        } else {
+            if self.targets.len() >= MAX_TARGET_SETS {
+                self.targets.remove(0);
+            }
+            self.targets.push((key, make_targets(device, key)));
+        }
+    }
+
+    /// The targets `ensure_targets` made for these sizes.
+    pub fn targets(&self, key: TargetKey) -> &Targets {
+        &self
+            .targets
+            .iter()
+            .find(|(k, _)| *k == key)
+            .expect("ensure_targets before targets")
+            .1
+    }
+
+    /// Makes the side lamps' two-layer shadow map array of this size on
+    /// first use.
+    pub fn ensure_shadow_maps(&mut self, device: &wgpu::Device, size: u32) {
+        if self.shadow_maps.iter().any(|(s, _)| *s == size) {
+            return;
+        }
+        let maps = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow maps"),
+            size: wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        self.shadow_maps.push((size, maps));
+    }
+
+    /// The shadow maps `ensure_shadow_maps` made for this size.
+    pub fn shadow_maps(&self, size: u32) -> &wgpu::Texture {
+        &self
+            .shadow_maps
+            .iter()
+            .find(|(s, _)| *s == size)
+            .expect("ensure_shadow_maps before shadow_maps")
+            .1
+    }
+
+    /// The post pipeline for an output format other than the offscreen
+    /// display's (a window's swapchain), made on first use.
+    pub fn post_pipeline(
+        &mut self,
+        format: wgpu::TextureFormat,
+        make: impl FnOnce() -> wgpu::RenderPipeline,
+    ) -> &wgpu::RenderPipeline {
+        if let Some(i) = self.post_pipelines.iter().position(|(f, _)| *f == format) {
+            return &self.post_pipelines[i].1;
+        }
+        self.post_pipelines.push((format, make()));
+        &self.post_pipelines.last().expect("just pushed").1
+    }
+}
+
+fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
+    let vertices: Vec<Vertex> = (0..m.positions.len())
+        .map(|i| Vertex {
+            position: m.positions[i].to_array(),
+            normal: m.normals.get(i).copied().unwrap_or(Vec3::Y).to_array(),
+            attributes: [
+                m.niche.get(i).copied().unwrap_or(0.0),
+                m.material as u32 as f32,
+            ],
+        })
+        .collect();
+    let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
+    let (lo, hi) = m.positions.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    GpuMesh {
+        owner: Arc::downgrade(m),
+        vertices: upload(
+            device,
+            Some("mesh vertices"),
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        indices: upload(
+            device,
+            Some("mesh indices"),
+            bytemuck::cast_slice(&indices),
+            wgpu::BufferUsages::INDEX,
+        ),
+        index_count: indices.len() as u32,
+        centre: 0.5 * (lo + hi),
+        radius: 0.5 * lo.distance(hi),
+    }
+}
+
+fn make_targets(device: &wgpu::Device, (w, h, dw, dh): TargetKey) -> Targets {
+    let texture = |label, width, height, format, usage| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+    };
+    let rw = wgpu::TextureUsages::RENDER_ATTACHMENT
+        | wgpu::TextureUsages::COPY_SRC
+        | wgpu::TextureUsages::TEXTURE_BINDING;
+    let radiance = texture("radiance", w, h, RADIANCE_FORMAT, rw);
+    let range = texture("range", w, h, RANGE_FORMAT, rw);
+    let depth = texture(
+        "depth",
+        w,
+        h,
+        DEPTH_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    let beam = texture(
+        "beams",
+        w.div_ceil(BEAM_DIVISOR),
+        h.div_ceil(BEAM_DIVISOR),
+        BEAM_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+    );
+    let display = texture("display", dw, dh, DISPLAY_FORMAT, rw);
+    let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+    Targets {
+        radiance_view: view(&radiance),
+        range_view: view(&range),
+        depth_view: view(&depth),
+        beam_view: view(&beam),
+        display_view: view(&display),
+        radiance,
+        range,
+        display,
+    }
+}
+
+/// A buffer initialised with `contents`.
+pub(crate) fn upload(
+    device: &wgpu::Device,
+    label: Option<&str>,
+    contents: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label,
+        contents,
+        usage,
+    })
+}
+
+/// A texture-to-buffer copy laid out for mapping: rows padded to 256 bytes.
+pub(crate) struct Readback {
+    pub buffer: wgpu::Buffer,
+    pub row_bytes: u32,
+    pub used_bytes: u32,
+    pub height: u32,
+}
+
+impl Readback {
+    /// A mappable buffer for a `width × height` texture of `bytes_per_px`.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, bytes_per_px: u32) -> Self {
+        let row_bytes = (width * bytes_per_px).div_ceil(256) * 256;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (row_bytes * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self {
+            buffer,
+            row_bytes,
+            used_bytes: width * bytes_per_px,
+            height,
+        }
+    }
+
+    /// Encodes the copy of `texture` (`bytes_per_px` per texel) into a new
+    /// mappable buffer.
+    pub fn encode(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        bytes_per_px: u32,
+    ) -> Self {
+        let out = Self::new(device, texture.width(), texture.height(), bytes_per_px);
+        out.copy_from(encoder, texture);
+        out
+    }
+
+    /// Encodes a copy of `texture` into this buffer.
+    pub fn copy_from(&self, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) {
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.row_bytes),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            texture.size(),
+        );
+    }
+
+    /// The rows without their padding, from a buffer already mapped.
+    pub fn rows(&self) -> Result<Vec<u8>, String> {
+        let data = self
+            .buffer
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| format!("{e:?}"))?;
+        let mut out = Vec::with_capacity((self.used_bytes * self.height) as usize);
+        for y in 0..self.height {
+            let start = (y * self.row_bytes) as usize;
+            out.extend_from_slice(&data[start..start + self.used_bytes as usize]);
+        }
+        Ok(out)
+    }
+
+    /// Maps the buffer, waiting for the GPU, and returns the rows.
+    pub fn wait_rows(&self, device: &wgpu::Device) -> Result<Vec<u8>, String> {
+        self.buffer.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| e.to_string())?;
+        self.rows()
+    }
+}
+
+/// GPU timestamps round a frame's passes, where the adapter has them.
+pub(crate) struct Timestamps {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    period_ns: f32,
+}
+
+impl Timestamps {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Option<Self> {
+        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+            return None;
+        }
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("frame timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let buffer = |usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamps"),
+                size: 16,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Some(Self {
+            set,
+            resolve: buffer(wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC),
+            read: buffer(wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ),
+            period_ns: queue.get_timestamp_period(),
+        })
+    }
+
+    /// An empty compute pass that writes timestamp `index` (0: start,
+    /// 1: end), so the figure spans every pass between.
+    pub fn mark(&self, encoder: &mut wgpu::CommandEncoder, index: u32) {
+        let writes = wgpu::ComputePassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: Some(index),
+            end_of_pass_write_index: None,
+        };
+        drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("timestamp"),
+            timestamp_writes: Some(writes),
+        }));
+    }
+
+    /// Encodes the resolve and the copy to the mappable buffer.
+    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+    }
+
+    /// The GPU time between the marks, ms (after the frame's submission
+    /// has completed).
+    pub fn read_ms(&self, device: &wgpu::Device) -> Option<f64> {
+        let slice = self.read.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .ok()?;
+        let ticks = {
+            let data = slice.get_mapped_range().ok()?;
+            let t0 = u64::from_le_bytes(data[0..8].try_into().ok()?);
+            let t1 = u64::from_le_bytes(data[8..16].try_into().ok()?);
+            t1.checked_sub(t0)
+        };
+        self.read.unmap();
+        Some(ticks? as f64 * self.period_ns as f64 * 1e-6)
+    }
+}

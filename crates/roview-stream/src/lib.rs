@@ -1,0 +1,360 @@
+//! The instructor's stream (paper section 3.4): the pilot's camera as MJPEG
+//! over HTTP, a viewer page, live telemetry as Server-Sent Events, a
+//! snapshot and a health check, served by axum on its own tokio runtime.
+//!
+//! It knows nothing of the sim or the renderer: the caller submits RGBA
+//! (or ready JPEG) frames and telemetry snapshots, which never block it.
+//! Frames are encoded on the stream's own thread; every client gets the
+//! newest frame, so a slow or stalled client drops frames and holds at
+//! most one, never delaying the caller, the encoder or anyone else.
+//!
+//! May depend on axum/tokio (HTTP), jpeg-encoder, serde. Nothing of ours.
+
+mod server;
+
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread::JoinHandle;
+
+use bytes::Bytes;
+use serde::Serialize;
+use tokio::sync::{Semaphore, watch};
+
+/// How the stream is served.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StreamConfig {
+    /// Address to listen on. Loopback unless the user asked for another.
+    pub bind: SocketAddr,
+    /// Require `?token=…` on every request (always, off loopback).
+    pub require_token: bool,
+    /// Frame size, px (the paper's default 960×540).
+    pub width: u32,
+    /// Frame height, px.
+    pub height: u32,
+    /// Frames per second the producer is asked to render (20).
+    pub fps: f64,
+    /// JPEG quality, 1–100 (70).
+    pub quality: u8,
+    /// Most simultaneous MJPEG viewers (8); more get 503.
+    pub max_clients: usize,
+}
+
+impl Default for StreamConfig {
+    fn default() -> Self {
+        Self {
+            bind: SocketAddr::from(([127, 0, 0, 1], 8090)),
+            require_token: false,
+            width: 960,
+            height: 540,
+            fps: 20.0,
+            quality: 70,
+            max_clients: 8,
+        }
+    }
+}
+
+/// What the viewer page shows beside the picture.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct TelemetrySnapshot {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Compass heading, degrees.
+    pub heading_deg: f64,
+    /// Depth below the surface, m.
+    pub depth_m: f64,
+    /// Height above the seabed, m, when the altimeter sees it.
+    pub altitude_m: Option<f64>,
+    /// Speed through the world, m/s.
+    pub speed_mps: f64,
+    /// Umbilical state ("slack", "reach limit", "snagged"), when tethered.
+    pub tether_state: Option<String>,
+    /// Umbilical paid out, m.
+    pub tether_deployed_m: Option<f64>,
+    /// Mission score so far.
+    pub score: Option<f64>,
+    /// Inspection points photographed.
+    pub inspected: Option<u32>,
+    /// Inspection points in the mission.
+    pub inspection_points: Option<u32>,
+}
+
+/// What can go wrong starting the stream.
+#[derive(Debug, thiserror::Error)]
+pub enum StreamError {
+    /// The address could not be listened on.
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        /// The address.
+        addr: SocketAddr,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A bad setting.
+    #[error("stream setting: {0}")]
+    Config(String),
+    /// The runtime or a thread could not start.
+    #[error("cannot start the stream: {0}")]
+    Start(String),
+}
+
+/// One encoded frame, shared by every client.
+#[derive(Debug)]
+pub(crate) struct Jpeg {
+    pub seq: u64,
+    pub bytes: Bytes,
+}
+
+/// A frame waiting for the encoder.
+struct RawFrame {
+    width: u32,
+    height: u32,
+    rgba: Vec<u8>,
+}
+
+/// State the server's handlers share.
+pub(crate) struct Shared {
+    pub frames: watch::Sender<Option<Arc<Jpeg>>>,
+    pub telemetry: watch::Sender<Option<Arc<String>>>,
+    pub viewers: Arc<Semaphore>,
+    pub listeners: Arc<Semaphore>,
+    pub token: Option<String>,
+    pub config: StreamConfig,
+    pub frames_encoded: AtomicU64,
+}
+
+/// The pending raw frame and whether the stream is shutting down.
+#[derive(Default)]
+struct Pending {
+    frame: Option<RawFrame>,
+    stop: bool,
+}
+
+/// A running stream. Dropping it stops the server and the encoder.
+pub struct Stream {
+    shared: Arc<Shared>,
+    addr: SocketAddr,
+    pending: Arc<(Mutex<Pending>, Condvar)>,
+    encoder: Option<JoinHandle<()>>,
+    shutdown: Option<tokio::sync::oneshot::Sender<()>>,
+    server: Option<JoinHandle<()>>,
+    seq: AtomicU64,
+}
+
+impl Stream {
+    /// Binds the address (so a taken port is reported here) and starts the
+    /// server and the encoder on their own threads.
+    pub fn start(config: StreamConfig) -> Result<Self, StreamError> {
+        if !(1..=100).contains(&config.quality) {
+            return Err(StreamError::Config(format!(
+                "JPEG quality must be 1..=100, got {}",
+                config.quality
+            )));
+        }
+        if config.width == 0 || config.height == 0 || config.width > 8192 || config.height > 8192 {
+            return Err(StreamError::Config(format!(
+                "frame size must be 1..=8192 each way, got {}×{}",
+                config.width, config.height
+            )));
+        }
+        if !(config.fps > 0.0 && config.fps <= 120.0) {
+            return Err(StreamError::Config(format!(
+                "frame rate must be in (0, 120], got {}",
+                config.fps
+            )));
+        }
+        if config.max_clients == 0 {
+            return Err(StreamError::Config(
+                "the client limit must be at least 1".into(),
+            ));
+        }
+        let require_token = config.require_token || !config.bind.ip().is_loopback();
+        let token = require_token.then(new_token).transpose()?;
+        let listener =
+            std::net::TcpListener::bind(config.bind).map_err(|source| StreamError::Bind {
+                addr: config.bind,
+                source,
+            })?;
+        listener
+            .set_nonblocking(true)
+            .map_err(|e| StreamError::Start(e.to_string()))?;
+        let addr = listener
+            .local_addr()
+            .map_err(|e| StreamError::Start(e.to_string()))?;
+        let shared = Arc::new(Shared {
+            frames: watch::Sender::new(None),
+            telemetry: watch::Sender::new(None),
+            viewers: Arc::new(Semaphore::new(config.max_clients)),
+            listeners: Arc::new(Semaphore::new(config.max_clients)),
+            token,
+            config,
+            frames_encoded: AtomicU64::new(0),
+        });
+        let (shutdown, stopped) = tokio::sync::oneshot::channel();
+        let server = server::spawn(shared.clone(), listener, stopped)?;
+        let pending = Arc::new((Mutex::new(Pending::default()), Condvar::new()));
+        let encoder = {
+            let (pending, shared) = (pending.clone(), shared.clone());
+            std::thread::Builder::new()
+                .name("roview-jpeg".into())
+                .spawn(move || encode_loop(&pending, &shared))
+                .map_err(|e| StreamError::Start(e.to_string()))?
+        };
+        Ok(Self {
+            shared,
+            addr,
+            pending,
+            encoder: Some(encoder),
+            shutdown: Some(shutdown),
+            server: Some(server),
+            seq: AtomicU64::new(0),
+        })
+    }
+
+    /// The address it listens on (with the port chosen, if 0 was asked).
+    pub fn local_addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The access token, when one is required.
+    pub fn token(&self) -> Option<&str> {
+        self.shared.token.as_deref()
+    }
+
+    /// The viewer page's URL, with the token when one is required.
+    pub fn url(&self) -> String {
+        match self.token() {
+            Some(t) => format!("http://{}/?token={t}", self.addr),
+            None => format!("http://{}/", self.addr),
+        }
+    }
+
+    /// The settings it runs with.
+    pub fn config(&self) -> &StreamConfig {
+        &self.shared.config
+    }
+
+    /// Hands an RGBA frame to the encoder without waiting. A frame still
+    /// waiting from before is replaced: the newest always wins.
+    pub fn submit_rgba(&self, width: u32, height: u32, rgba: Vec<u8>) {
+        if rgba.len() != (width * height * 4) as usize {
+            tracing::warn!(
+                "stream frame of {} bytes is not {width}×{height} RGBA",
+                rgba.len()
+            );
+            return;
+        }
+        let (lock, wake) = &*self.pending;
+        let mut p = lock.lock().unwrap_or_else(|e| e.into_inner());
+        p.frame = Some(RawFrame {
+            width,
+            height,
+            rgba,
+        });
+        wake.notify_one();
+    }
+
+    /// Publishes a frame already encoded as JPEG.
+    pub fn submit_jpeg(&self, jpeg: Vec<u8>) {
+        let seq = self.seq.fetch_add(1, Ordering::Relaxed) + 1;
+        publish(&self.shared, seq, jpeg);
+    }
+
+    /// Publishes the latest telemetry to every viewer.
+    pub fn publish_telemetry(&self, snapshot: &TelemetrySnapshot) {
+        match serde_json::to_string(snapshot) {
+            Ok(json) => {
+                self.shared.telemetry.send_replace(Some(Arc::new(json)));
+            }
+            Err(e) => tracing::warn!("telemetry not published: {e}"),
+        }
+    }
+
+    /// MJPEG viewers connected now.
+    pub fn viewers(&self) -> usize {
+        self.shared.config.max_clients - self.shared.viewers.available_permits()
+    }
+
+    /// Frames encoded and published so far.
+    pub fn frames_encoded(&self) -> u64 {
+        self.shared.frames_encoded.load(Ordering::Relaxed)
+    }
+}
+
+impl Drop for Stream {
+    fn drop(&mut self) {
+        {
+            let (lock, wake) = &*self.pending;
+            lock.lock().unwrap_or_else(|e| e.into_inner()).stop = true;
+            wake.notify_all();
+        }
+        if let Some(s) = self.shutdown.take() {
+            let _ = s.send(());
+        }
+        for handle in [self.encoder.take(), self.server.take()]
+            .into_iter()
+            .flatten()
+        {
+            let _ = handle.join();
+        }
+    }
+}
+
+/// Encodes an RGBA frame as baseline JPEG (4:2:0) at `quality`.
+pub fn encode_jpeg(rgba: &[u8], width: u32, height: u32, quality: u8) -> Result<Vec<u8>, String> {
+    let w = u16::try_from(width).map_err(|_| format!("width {width} too large for JPEG"))?;
+    let h = u16::try_from(height).map_err(|_| format!("height {height} too large for JPEG"))?;
+    let mut out = Vec::with_capacity((width * height / 4) as usize);
+    let mut encoder = jpeg_encoder::Encoder::new(&mut out, quality);
+    encoder.set_sampling_factor(jpeg_encoder::SamplingFactor::F_2_2);
+    encoder
+        .encode(rgba, w, h, jpeg_encoder::ColorType::Rgba)
+        .map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+fn encode_loop(pending: &(Mutex<Pending>, Condvar), shared: &Shared) {
+    let (lock, wake) = pending;
+    let mut seq = 0u64;
+    loop {
+        let frame = {
+            let mut p = lock.lock().unwrap_or_else(|e| e.into_inner());
+            loop {
+                if p.stop {
+                    return;
+                }
+                if let Some(f) = p.frame.take() {
+                    break f;
+                }
+                p = wake.wait(p).unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        match encode_jpeg(
+            &frame.rgba,
+            frame.width,
+            frame.height,
+            shared.config.quality,
+        ) {
+            Ok(jpeg) => {
+                seq += 1;
+                publish(shared, seq, jpeg);
+            }
+            Err(e) => tracing::warn!("frame not encoded: {e}"),
+        }
+    }
+}
+
+fn publish(shared: &Shared, seq: u64, jpeg: Vec<u8>) {
+    shared.frames.send_replace(Some(Arc::new(Jpeg {
+        seq,
+        bytes: Bytes::from(jpeg),
+    })));
+    shared.frames_encoded.fetch_add(1, Ordering::Relaxed);
+}
+
+/// A fresh 128-bit token from the operating system's generator, as hex.
+fn new_token() -> Result<String, StreamError> {
+    let mut bytes = [0u8; 16];
+    getrandom::fill(&mut bytes).map_err(|e| StreamError::Start(format!("no randomness: {e}")))?;
+    Ok(bytes.iter().map(|b| format!("{b:02x}")).collect())
+}

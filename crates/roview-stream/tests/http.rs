@@ -1,0 +1,306 @@
+//! The stream against real HTTP clients on loopback (ureq, raw sockets):
+//! MJPEG parts decode at the configured size and rate, latest-frame
+//! semantics under a stalled client, the viewer limit, the token, and
+//! garbage that leaves the server serving. A producer thread stands in for
+//! the renderer, submitting frames at the stream's cadence.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use roview_stream::{Stream, StreamConfig, TelemetrySnapshot};
+
+const W: u32 = 320;
+const H: u32 = 180;
+
+/// The rate tests time a 20 fps producer on a 2-core machine: one test at
+/// a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+fn config() -> StreamConfig {
+    StreamConfig {
+        bind: SocketAddr::from(([127, 0, 0, 1], 0)),
+        width: W,
+        height: H,
+        ..StreamConfig::default()
+    }
+}
+
+/// Submits a frame every 1/fps s until dropped; returns the longest a
+/// submit took (the producer must never be held up).
+struct Producer {
+    stop: Arc<AtomicBool>,
+    handle: Option<std::thread::JoinHandle<Duration>>,
+}
+
+impl Producer {
+    fn start(stream: Arc<Stream>) -> Self {
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = stop.clone();
+        let handle = std::thread::spawn(move || {
+            let period = Duration::from_secs_f64(1.0 / stream.config().fps);
+            let start = Instant::now();
+            let mut worst = Duration::ZERO;
+            let mut n = 0u32;
+            while !flag.load(Ordering::Relaxed) {
+                let shade = (n * 7 % 200) as u8;
+                let rgba: Vec<u8> = (0..W * H)
+                    .flat_map(|i| [shade, (i % W) as u8, 120, 255])
+                    .collect();
+                let t = Instant::now();
+                stream.submit_rgba(W, H, rgba);
+                stream.publish_telemetry(&TelemetrySnapshot {
+                    time_s: n as f64 / 20.0,
+                    heading_deg: 90.0,
+                    depth_m: 4.2,
+                    ..Default::default()
+                });
+                worst = worst.max(t.elapsed());
+                n += 1;
+                let next = start + period * n;
+                if let Some(wait) = next.checked_duration_since(Instant::now()) {
+                    std::thread::sleep(wait);
+                }
+            }
+            worst
+        });
+        Self {
+            stop,
+            handle: Some(handle),
+        }
+    }
+
+    fn finish(mut self) -> Duration {
+        self.stop.store(true, Ordering::Relaxed);
+        self.handle.take().unwrap().join().unwrap()
+    }
+}
+
+/// Reads one MJPEG part (headers and body) off a multipart stream.
+fn read_part(reader: &mut impl BufRead) -> std::io::Result<Vec<u8>> {
+    let mut length = None;
+    loop {
+        let mut line = String::new();
+        if reader.read_line(&mut line)? == 0 {
+            return Err(std::io::ErrorKind::UnexpectedEof.into());
+        }
+        let line = line.trim_end();
+        if line.is_empty() && length.is_some() {
+            break;
+        }
+        if let Some(v) = line.strip_prefix("Content-Length: ") {
+            length = Some(v.parse::<usize>().unwrap());
+        }
+        if let Some(v) = line.strip_prefix("Content-Type: ") {
+            assert_eq!(v, "image/jpeg");
+        }
+    }
+    let mut body = vec![0; length.unwrap()];
+    reader.read_exact(&mut body)?;
+    Ok(body)
+}
+
+fn decode(jpeg: &[u8]) -> (usize, usize) {
+    let mut d = zune_jpeg::JpegDecoder::new(std::io::Cursor::new(jpeg));
+    d.decode().expect("a JPEG that decodes");
+    let info = d.info().unwrap();
+    (info.width as usize, info.height as usize)
+}
+
+fn url(stream: &Stream, path: &str) -> String {
+    format!("http://{}{path}", stream.local_addr())
+}
+
+#[test]
+fn mjpeg_parts_decode_at_the_configured_size_and_rate() {
+    let _serial = one_at_a_time();
+    let stream = Arc::new(Stream::start(config()).unwrap());
+    let producer = Producer::start(stream.clone());
+    let response = ureq::get(&url(&stream, "/stream.mjpg")).call().unwrap();
+    let ctype = response.headers()["content-type"]
+        .to_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        ctype.starts_with("multipart/x-mixed-replace; boundary="),
+        "{ctype}"
+    );
+    let mut reader = BufReader::new(response.into_body().into_reader());
+    for _ in 0..20 {
+        let jpeg = read_part(&mut reader).unwrap();
+        assert_eq!(decode(&jpeg), (W as usize, H as usize));
+    }
+    // The rate over 5 s.
+    let start = Instant::now();
+    let mut frames = 0;
+    while start.elapsed() < Duration::from_secs(5) {
+        read_part(&mut reader).unwrap();
+        frames += 1;
+    }
+    let fps = frames as f64 / start.elapsed().as_secs_f64();
+    assert!((fps - 20.0).abs() <= 2.0, "{fps:.1} fps");
+    let worst = producer.finish();
+    assert!(worst < Duration::from_millis(5), "a submit took {worst:?}");
+}
+
+#[test]
+fn a_stalled_viewer_costs_the_others_nothing_and_the_ninth_gets_503() {
+    let _serial = one_at_a_time();
+    let stream = Arc::new(Stream::start(config()).unwrap());
+    let producer = Producer::start(stream.clone());
+    let addr = stream.local_addr();
+    // Seven viewers that ask for the stream and then never read.
+    let stalled: Vec<TcpStream> = (0..7)
+        .map(|_| {
+            let mut s = TcpStream::connect(addr).unwrap();
+            s.write_all(b"GET /stream.mjpg HTTP/1.1\r\nHost: x\r\n\r\n")
+                .unwrap();
+            s
+        })
+        .collect();
+    std::thread::sleep(Duration::from_millis(300));
+    let response = ureq::get(&url(&stream, "/stream.mjpg")).call().unwrap();
+    let mut reader = BufReader::new(response.into_body().into_reader());
+    // The ninth is refused while eight are connected.
+    let refused = ureq::get(&url(&stream, "/stream.mjpg")).call();
+    assert!(
+        matches!(refused, Err(ureq::Error::StatusCode(503))),
+        "{refused:?}"
+    );
+    let start = Instant::now();
+    let mut frames = 0;
+    while start.elapsed() < Duration::from_secs(3) {
+        read_part(&mut reader).unwrap();
+        frames += 1;
+    }
+    let fps = frames as f64 / start.elapsed().as_secs_f64();
+    assert!((fps - 20.0).abs() <= 2.0, "reading viewer at {fps:.1} fps");
+    let worst = producer.finish();
+    assert!(worst < Duration::from_millis(5), "a submit took {worst:?}");
+    drop(stalled);
+}
+
+#[test]
+fn snapshot_health_viewer_page_and_telemetry_events() {
+    let _serial = one_at_a_time();
+    let stream = Arc::new(Stream::start(config()).unwrap());
+    assert!(matches!(
+        ureq::get(&url(&stream, "/snapshot.jpg")).call(),
+        Err(ureq::Error::StatusCode(503))
+    ));
+    let producer = Producer::start(stream.clone());
+    std::thread::sleep(Duration::from_millis(300));
+    let jpeg = ureq::get(&url(&stream, "/snapshot.jpg"))
+        .call()
+        .unwrap()
+        .into_body()
+        .read_to_vec()
+        .unwrap();
+    assert_eq!(decode(&jpeg), (W as usize, H as usize));
+    let health: serde_json::Value = serde_json::from_str(
+        &ureq::get(&url(&stream, "/health"))
+            .call()
+            .unwrap()
+            .into_body()
+            .read_to_string()
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(health["status"], "ok");
+    assert!(health["frames_encoded"].as_u64().unwrap() > 0);
+    let page = ureq::get(&url(&stream, "/"))
+        .call()
+        .unwrap()
+        .into_body()
+        .read_to_string()
+        .unwrap();
+    assert!(page.contains("/stream.mjpg") && page.contains("EventSource"));
+    let events = ureq::get(&url(&stream, "/telemetry")).call().unwrap();
+    let mut reader = BufReader::new(events.into_body().into_reader());
+    let mut seen = Vec::new();
+    while seen.len() < 3 {
+        let mut line = String::new();
+        reader.read_line(&mut line).unwrap();
+        if let Some(data) = line.strip_prefix("data: ") {
+            let t: serde_json::Value = serde_json::from_str(data.trim()).unwrap();
+            seen.push(t["time_s"].as_f64().unwrap());
+        }
+    }
+    assert!(
+        seen.windows(2).all(|w| w[1] > w[0]),
+        "telemetry moves on: {seen:?}"
+    );
+    producer.finish();
+}
+
+#[test]
+fn off_loopback_needs_the_token() {
+    let stream = Stream::start(StreamConfig {
+        require_token: true,
+        ..config()
+    })
+    .unwrap();
+    let token = stream.token().expect("a token").to_string();
+    assert_eq!(token.len(), 32);
+    for path in ["/health", "/stream.mjpg", "/", "/health?token=wrong"] {
+        let r = ureq::get(&url(&stream, path)).call();
+        assert!(
+            matches!(r, Err(ureq::Error::StatusCode(401))),
+            "{path}: {r:?}"
+        );
+    }
+    let ok = ureq::get(&url(&stream, &format!("/health?token={token}"))).call();
+    assert!(ok.is_ok(), "{ok:?}");
+    assert!(stream.url().ends_with(&format!("/?token={token}")));
+    // A non-loopback address always takes a token, asked for or not.
+    let open = Stream::start(StreamConfig {
+        bind: SocketAddr::from(([0, 0, 0, 0], 0)),
+        ..config()
+    })
+    .unwrap();
+    assert!(open.token().is_some());
+}
+
+#[test]
+fn a_thousand_bad_requests_leave_it_serving() {
+    let _serial = one_at_a_time();
+    let stream = Stream::start(config()).unwrap();
+    let addr = stream.local_addr();
+    let garbage: [&[u8]; 5] = [
+        b"\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03garbage\r\n\r\n",
+        b"GET /health HTTP/9.9\r\n\r\n",
+        b"BREW /coffee HTCPCP/1.0\r\nHost: x\r\n\r\n",
+        b"GET /nowhere HTTP/1.1\r\nHost: x\r\n\r\n",
+        b"GET / HTTP/1.1\r\nHost: x\r\nX-Big: ",
+    ];
+    let big = vec![b'a'; 600_000];
+    let mut statuses = std::collections::BTreeMap::new();
+    for i in 0..1000 {
+        let mut s = TcpStream::connect(addr).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let request = garbage[i % garbage.len()];
+        let _ = s.write_all(request);
+        if i % garbage.len() == 4 {
+            // Oversized headers.
+            let _ = s.write_all(&big);
+            let _ = s.write_all(b"\r\n\r\n");
+        }
+        let mut head = [0u8; 12];
+        if s.read_exact(&mut head).is_ok() {
+            let status = String::from_utf8_lossy(&head[9..12]).to_string();
+            *statuses.entry(status).or_insert(0) += 1;
+        }
+    }
+    assert!(
+        statuses.keys().all(|s| s.starts_with('4')),
+        "only 4xx answers: {statuses:?}"
+    );
+    let health = ureq::get(&url(&stream, "/health")).call();
+    assert!(health.is_ok(), "still serving: {health:?}");
+}

@@ -1,0 +1,143 @@
+//! A run served live to the instructor: the mirror camera (the pilot's
+//! FPV, HUD-free) rendered offscreen at the stream's cadence in sim time,
+//! read back through the renderer's double-buffered capture and handed to
+//! the stream, with a telemetry snapshot per frame. With `realtime` the run
+//! waits for the wall clock to catch up with sim time (the sim itself
+//! never reads it).
+
+use std::net::SocketAddr;
+use std::time::{Duration, Instant};
+
+use roview_render::{Capture, Renderer, View};
+use roview_sim::{Scenario, Sim, Telemetry};
+use roview_stream::{Stream, StreamConfig, TelemetrySnapshot};
+
+use crate::headless::HeadlessError;
+use crate::scene_view::{CameraKind, SceneBuilder};
+
+/// What the user asked of the stream.
+#[derive(Clone, Debug)]
+pub struct StreamOptions {
+    /// Where to listen.
+    pub bind: SocketAddr,
+    /// Size of the frames, px.
+    pub size: (u32, u32),
+    /// Frames per second.
+    pub fps: f64,
+    /// JPEG quality.
+    pub quality: u8,
+    /// Most viewers.
+    pub max_clients: usize,
+    /// Render the mirror camera (else telemetry only).
+    pub render: bool,
+    /// Pace the run to real time.
+    pub realtime: bool,
+}
+
+/// The live side of a headless run.
+pub struct Live {
+    stream: Stream,
+    renderer: Option<Renderer>,
+    capture: Capture,
+    builder: Option<SceneBuilder>,
+    scenario: Scenario,
+    options: StreamOptions,
+    next_frame_s: f64,
+    wall_start: Instant,
+    tag: u64,
+}
+
+impl Live {
+    /// Starts the server (and the renderer, when rendering) and prints
+    /// where to watch.
+    pub fn start(options: StreamOptions, scenario: &Scenario) -> Result<Self, HeadlessError> {
+        let renderer = if options.render {
+            Some(Renderer::new_headless().map_err(|e| HeadlessError::Render(e.to_string()))?)
+        } else {
+            None
+        };
+        let stream = Stream::start(StreamConfig {
+            bind: options.bind,
+            require_token: !options.bind.ip().is_loopback(),
+            width: options.size.0,
+            height: options.size.1,
+            fps: options.fps,
+            quality: options.quality,
+            max_clients: options.max_clients,
+        })
+        .map_err(|e| HeadlessError::Stream(e.to_string()))?;
+        // Scripts (and the tests) read this line for the address.
+        println!("streaming at {}", stream.url());
+        Ok(Self {
+            stream,
+            renderer,
+            capture: Capture::new(),
+            builder: None,
+            scenario: scenario.clone(),
+            options,
+            next_frame_s: 0.0,
+            wall_start: Instant::now(),
+            tag: 0,
+        })
+    }
+
+    /// After each sim step: pace, and at the stream's cadence render the
+    /// mirror camera and publish the telemetry.
+    pub fn after_step(&mut self, sim: &Sim, row: &Telemetry) -> Result<(), HeadlessError> {
+        if self.options.realtime {
+            let due = self.wall_start + Duration::from_secs_f64(row.t_s);
+            if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(wait);
+            }
+        }
+        if let Some(renderer) = &self.renderer
+            && let Some(frame) = self
+                .capture
+                .poll(renderer)
+                .map_err(|e| HeadlessError::Render(e.to_string()))?
+        {
+            self.stream
+                .submit_rgba(frame.width, frame.height, frame.rgba);
+        }
+        if row.t_s + 1e-9 < self.next_frame_s {
+            return Ok(());
+        }
+        self.next_frame_s += 1.0 / self.options.fps;
+        self.stream.publish_telemetry(&snapshot(row));
+        let Some(renderer) = &self.renderer else {
+            return Ok(());
+        };
+        let builder = self
+            .builder
+            .get_or_insert_with(|| SceneBuilder::new(sim, &self.scenario));
+        let scene = builder.scene(sim, CameraKind::Fpv, View::Final);
+        self.tag += 1;
+        let (w, h) = self.options.size;
+        // Skipped when both readback slots are still busy: the run goes on.
+        self.capture
+            .request(renderer, &scene, w, h, self.tag)
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Viewers connected now.
+    pub fn viewers(&self) -> usize {
+        self.stream.viewers()
+    }
+}
+
+/// The viewer page's telemetry from a step's row.
+fn snapshot(row: &Telemetry) -> TelemetrySnapshot {
+    TelemetrySnapshot {
+        time_s: row.t_s,
+        heading_deg: row.heading_deg,
+        depth_m: row.depth_m,
+        altitude_m: row.altitude_m,
+        speed_mps: (row.u_mps * row.u_mps + row.v_mps * row.v_mps + row.w_mps * row.w_mps).sqrt(),
+        tether_state: (!row.tether_state.is_empty()).then(|| row.tether_state.replace('_', " ")),
+        tether_deployed_m: row.tether_deployed_m,
+        score: None,
+        inspected: None,
+        inspection_points: None,
+    }
+}

@@ -1,0 +1,147 @@
+//! Sim state → render scene: the one place the binary turns what the sim
+//! holds (vehicle pose, umbilical nodes, harbour, ocean) into the plain
+//! scene the renderer draws. Static geometry is built once per run and
+//! shared by `Arc`, so the renderer uploads it once; the vehicle and the
+//! umbilical are rebuilt each frame (a few hundred triangles).
+
+use std::sync::Arc;
+
+use glam::{DVec3, Vec3};
+use roview_render::{
+    Camera, Material, Quality, RenderMesh, RenderScene, UMBILICAL_DRAWN_RADIUS_M, View,
+    flat_seabed, harbour_meshes, umbilical_mesh, vehicle_meshes,
+};
+use roview_sim::{Scenario, Sim};
+
+/// Where the camera is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CameraKind {
+    /// The pilot's forward camera on the vehicle.
+    Fpv,
+    /// Behind and above the vehicle, looking at it.
+    Chase,
+    /// Abeam of the vessel's midship, underwater (open water: round the vehicle).
+    Orbit,
+}
+
+/// The pilot camera's offset ahead of the vehicle origin, body x, m: just
+/// outside the frame's front face, where the lamps sit too.
+const FPV_AHEAD_M: f64 = 0.25;
+
+/// Builds render scenes of one run's sim.
+pub struct SceneBuilder {
+    statics: Vec<Arc<RenderMesh>>,
+    visibility_m: f64,
+    fouling_lof: u8,
+    snow: bool,
+    post: bool,
+    shadows: bool,
+    lights: bool,
+    quality: Quality,
+}
+
+impl SceneBuilder {
+    /// The static geometry of the sim's world and the scenario's look.
+    pub fn new(sim: &Sim, scenario: &Scenario) -> Self {
+        let mut statics = match sim.harbour() {
+            Some(h) => harbour_meshes(h),
+            None => vec![flat_seabed(scenario.seabed_depth_m as f32, 600.0)],
+        };
+        // The scenario's piles, beams and plates, from their collider shapes.
+        statics.extend(sim.config().obstacles.iter().map(|o| {
+            let (points, triangles) = o.triangles();
+            Arc::new(RenderMesh::flat(&points, &triangles, Material::Concrete))
+        }));
+        Self {
+            statics,
+            visibility_m: scenario.visibility_m,
+            fouling_lof: scenario.fouling_lof,
+            snow: scenario.render.snow,
+            post: scenario.render.post,
+            shadows: scenario.render.shadows,
+            lights: scenario.render.lights,
+            quality: match scenario.render.quality.as_str() {
+                "low" => Quality::Low,
+                "high" => Quality::High,
+                _ => Quality::Medium,
+            },
+        }
+    }
+
+    /// Turns the lamps on or off (the pilot's toggle).
+    pub fn set_lights(&mut self, on: bool) {
+        self.lights = on;
+    }
+
+    /// The scene of the sim's present moment from `camera`.
+    pub fn scene(&self, sim: &Sim, camera: CameraKind, view: View) -> RenderScene {
+        let state = sim.vehicle_state();
+        let p = state.position_m.as_vec3();
+        let forward = (state.world_from_body * DVec3::X).as_vec3();
+        let fpv = (state.position_m + state.world_from_body * DVec3::X * FPV_AHEAD_M).as_vec3();
+        let mut scene = RenderScene::open_water(self.visibility_m);
+        scene.swell = sim.config().ocean.swell.clone();
+        scene.time_s = sim.time_s();
+        scene.snow = self.snow;
+        scene.post = self.post;
+        scene.shadows = self.shadows;
+        scene.quality = self.quality;
+        scene.current_mps = sim.config().ocean.current.velocity_mps(0.0).as_vec3();
+        scene.fouling_lof = self.fouling_lof;
+        scene.view = view;
+        scene.meshes = self.statics.clone();
+        scene
+            .meshes
+            .extend(vehicle_meshes(p, state.world_from_body.as_quat()));
+        if let Some(tube) = sim
+            .tether()
+            .and_then(|t| umbilical_mesh(t.nodes(), UMBILICAL_DRAWN_RADIUS_M))
+        {
+            scene.meshes.push(tube);
+        }
+        scene.camera = match (camera, sim.harbour()) {
+            (CameraKind::Fpv, _) => Camera {
+                position: fpv,
+                forward,
+                up: Vec3::Y,
+                fov_y_deg: 60.0,
+            },
+            (CameraKind::Chase, _) => {
+                let eye = p - forward * 3.0 + Vec3::Y * 1.0;
+                Camera {
+                    position: eye,
+                    forward: p - eye,
+                    up: Vec3::Y,
+                    fov_y_deg: 60.0,
+                }
+            }
+            (CameraKind::Orbit, Some(h)) => {
+                let f = &h.vessel.description.hull;
+                let target = Vec3::new(0.0, -0.5 * f.draft_m, 0.0);
+                // Abeam on the open side, close enough to see the plating in
+                // the chosen visibility (a third of it, 3–12 m off the side).
+                let off = (self.visibility_m as f32 / 3.0).clamp(3.0, 12.0);
+                let eye = Vec3::new(0.0, -0.5 * f.draft_m, 0.5 * f.beam_m + off);
+                Camera {
+                    position: eye,
+                    forward: target - eye,
+                    up: Vec3::Y,
+                    fov_y_deg: 60.0,
+                }
+            }
+            (CameraKind::Orbit, None) => {
+                let eye = p + Vec3::new(6.0, 1.0, 0.0);
+                Camera {
+                    position: eye,
+                    forward: p - eye,
+                    up: Vec3::Y,
+                    fov_y_deg: 60.0,
+                }
+            }
+        };
+        if self.lights {
+            scene.mount_lamp_rig(fpv, forward);
+        }
+        scene
+    }
+}

@@ -1,0 +1,242 @@
+//! `roview view`: a scenario played back in a window in real time, from the
+//! chosen camera; L toggles the lamps, Esc closes. The sim steps at its fixed rate from the scenario's
+//! commands; the wall clock only decides how many steps each frame takes
+//! (the sim itself never reads it). In debug builds the shaders reload
+//! from `shaders/` when a file there changes, keeping the last good
+//! pipelines when an edit does not compile.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use roview_render::{Presented, View, WindowRenderer};
+use roview_sim::{Command, InputLog, Scenario, Sim};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, KeyEvent, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use crate::headless::HeadlessError;
+use crate::scene_view::{CameraKind, SceneBuilder};
+
+/// What the user asked for.
+pub struct ViewArgs {
+    /// The scenario.
+    pub scenario: PathBuf,
+    /// Camera.
+    pub camera: CameraKind,
+    /// Close after this many presented frames (scripts and tests).
+    pub frames: Option<u64>,
+    /// Window size, px.
+    pub size: (u32, u32),
+    /// Write the last presented frame, read back from the window's own
+    /// swapchain, to this PNG (with `frames`).
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Most sim time one frame may catch up, s: after a stall (a window drag)
+/// the run slows down rather than jumping ahead.
+const MAX_CATCH_UP_S: f64 = 0.25;
+
+struct App {
+    args: ViewArgs,
+    log: InputLog,
+    sim: Sim,
+    builder: SceneBuilder,
+    step: u64,
+    /// The command in force and the index of the log's next change (the
+    /// log's commands are changes in step order).
+    command: Command,
+    next_change: usize,
+    window: Option<Arc<Window>>,
+    renderer: Option<WindowRenderer>,
+    started: Option<Instant>,
+    last: Option<Instant>,
+    owed_s: f64,
+    presented: u64,
+    lights: bool,
+    error: Option<HeadlessError>,
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: HeadlessError) {
+        self.error = Some(e);
+        event_loop.exit();
+    }
+
+    fn advance(&mut self) -> Result<(), HeadlessError> {
+        let now = Instant::now();
+        let dt = self.last.map_or(0.0, |t| (now - t).as_secs_f64());
+        self.last = Some(now);
+        self.owed_s = (self.owed_s + dt).min(MAX_CATCH_UP_S);
+        let step_s = self.sim.dt_s();
+        while self.owed_s >= step_s && self.step < self.log.steps {
+            while let Some((at, c)) = self.log.commands.get(self.next_change)
+                && *at <= self.step
+            {
+                self.command = *c;
+                self.next_change += 1;
+            }
+            self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
+            self.step += 1;
+            self.owed_s -= step_s;
+        }
+        Ok(())
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        if let Err(e) = self.advance() {
+            return self.fail(event_loop, e);
+        }
+        let Some(renderer) = self.renderer.as_mut() else {
+            return;
+        };
+        if let Some(Err(e)) = renderer.renderer.reload_if_changed() {
+            tracing::warn!("shader reload failed, keeping the last good pipelines: {e}");
+        }
+        let scene = self.builder.scene(&self.sim, self.args.camera, View::Final);
+        match renderer.present(&scene, None) {
+            Ok(Presented::Shown { .. }) => self.presented += 1,
+            Ok(Presented::Skipped) => {}
+            Err(e) => return self.fail(event_loop, HeadlessError::Render(e.to_string())),
+        }
+        if let Some(n) = self.args.frames {
+            if self.args.screenshot.is_some()
+                && self.presented + 1 == n
+                && let Err(e) = renderer.read_next_frame()
+            {
+                return self.fail(event_loop, HeadlessError::Render(e.to_string()));
+            }
+            if self.presented >= n {
+                if let (Some(path), Some(frame)) =
+                    (&self.args.screenshot, renderer.take_read_frame())
+                    && let Err(e) = crate::render_cmd::write_rgba_png(path, &frame)
+                {
+                    return self.fail(event_loop, e);
+                }
+                event_loop.exit();
+                return;
+            }
+        }
+        if let Some(w) = &self.window {
+            w.request_redraw();
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_some() {
+            return;
+        }
+        let (w, h) = self.args.size;
+        let attributes = Window::default_attributes()
+            .with_title(format!("ROView — {}", self.args.scenario.display()))
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        let window = match event_loop.create_window(attributes) {
+            Ok(w) => Arc::new(w),
+            Err(e) => {
+                return self.fail(
+                    event_loop,
+                    HeadlessError::Render(format!("cannot open a window: {e}")),
+                );
+            }
+        };
+        let size = window.inner_size();
+        match WindowRenderer::new(window.clone(), size.width, size.height) {
+            Ok(r) => {
+                tracing::info!(
+                    "window {}×{} on {} ({:?})",
+                    size.width,
+                    size.height,
+                    r.renderer.adapter_name,
+                    r.format()
+                );
+                self.renderer = Some(r);
+            }
+            Err(e) => return self.fail(event_loop, HeadlessError::Render(e.to_string())),
+        }
+        self.started = Some(Instant::now());
+        window.request_redraw();
+        self.window = Some(window);
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        logical_key: Key::Named(NamedKey::Escape),
+                        state: ElementState::Pressed,
+                        ..
+                    },
+                ..
+            } => event_loop.exit(),
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        logical_key: Key::Character(c),
+                        state: ElementState::Pressed,
+                        repeat: false,
+                        ..
+                    },
+                ..
+            } if c.eq_ignore_ascii_case("l") => {
+                self.lights = !self.lights;
+                self.builder.set_lights(self.lights);
+            }
+            WindowEvent::Resized(size) => {
+                if let Some(r) = self.renderer.as_mut() {
+                    r.resize(size.width, size.height);
+                }
+            }
+            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            _ => {}
+        }
+    }
+}
+
+/// `roview view`.
+pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
+    let scenario = Scenario::load(&args.scenario)?;
+    let log = InputLog::from_scenario(&scenario);
+    let sim = Sim::new(log.config.clone()).map_err(HeadlessError::Sim)?;
+    let builder = SceneBuilder::new(&sim, &scenario);
+    let event_loop = EventLoop::new()
+        .map_err(|e| HeadlessError::Render(format!("no window system to open a window on: {e}")))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App {
+        args,
+        log,
+        sim,
+        builder,
+        step: 0,
+        command: Command::default(),
+        next_change: 0,
+        window: None,
+        renderer: None,
+        started: None,
+        last: None,
+        owed_s: 0.0,
+        presented: 0,
+        lights: scenario.render.lights,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| HeadlessError::Render(format!("the window loop failed: {e}")))?;
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    let elapsed = app.started.map_or(Duration::ZERO, |t| t.elapsed());
+    let fps = app.presented as f64 / elapsed.as_secs_f64().max(1e-9);
+    println!(
+        "presented {} frames in {:.1} s ({fps:.1} fps), sim at {:.2} s",
+        app.presented,
+        elapsed.as_secs_f64(),
+        app.sim.time_s()
+    );
+    Ok(())
+}

@@ -1,0 +1,319 @@
+//! `roview headless --stream ADDR --render --realtime` serves the pilot's
+//! camera, rendered on whatever adapter is here (lavapipe without a GPU),
+//! to real clients: an HTTP client decodes 20 parts of the configured size
+//! and sees 20 ± 2 fps over 5 s; ffmpeg decodes the stream; headless
+//! Chromium shows the viewer page with a live image and telemetry. ffmpeg
+//! and Chromium are installed by `.ci/run`; here the tests say so and
+//! skip when they are missing outside CI.
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The tests here time frame rates on a 2-core machine: one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// The running simulator, killed when dropped (also when a test fails).
+struct Served {
+    child: Child,
+    url: String,
+}
+
+impl Drop for Served {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn serve(out: &Path) -> Served {
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios/tether-drill.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["headless", "--scenario"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(out)
+        .args(["--stream", "127.0.0.1:0", "--render", "--realtime"])
+        .args(["--stream-size", "320x180"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("roview runs");
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let line = lines
+        .next()
+        .expect("a line on stdout")
+        .expect("readable stdout");
+    let url = line
+        .strip_prefix("streaming at ")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .trim_end_matches('/')
+        .to_string();
+    Served { child, url }
+}
+
+fn read_part(reader: &mut impl BufRead) -> Vec<u8> {
+    let mut length = None;
+    loop {
+        let mut line = String::new();
+        assert!(reader.read_line(&mut line).unwrap() > 0, "the stream ended");
+        let line = line.trim_end();
+        if line.is_empty() && length.is_some() {
+            break;
+        }
+        if let Some(v) = line.strip_prefix("Content-Length: ") {
+            length = Some(v.parse::<usize>().unwrap());
+        }
+    }
+    let mut body = vec![0; length.unwrap()];
+    reader.read_exact(&mut body).unwrap();
+    body
+}
+
+fn tool(name: &str, probe: &str) -> bool {
+    let here = Command::new(name).arg(probe).output().is_ok();
+    if !here {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must install {name} for the stream tests"
+        );
+        eprintln!("skipped: {name} is not installed");
+    }
+    here
+}
+
+#[test]
+fn a_real_client_decodes_the_rendered_stream_at_20_fps() {
+    let _serial = one_at_a_time();
+    let dir = tempfile::tempdir().unwrap();
+    let served = serve(dir.path());
+    let response = ureq::get(&format!("{}/stream.mjpg", served.url))
+        .call()
+        .unwrap();
+    let mut reader = BufReader::new(response.into_body().into_reader());
+    let mut previous: Option<Vec<u8>> = None;
+    let mut changed = 0;
+    for _ in 0..20 {
+        let jpeg = read_part(&mut reader);
+        let mut d = zune_jpeg::JpegDecoder::new(std::io::Cursor::new(&jpeg));
+        let pixels = d.decode().expect("a JPEG");
+        let info = d.info().unwrap();
+        assert_eq!((info.width, info.height), (320, 180));
+        if previous.as_ref().is_some_and(|p| *p != pixels) {
+            changed += 1;
+        }
+        previous = Some(pixels);
+    }
+    assert!(
+        changed >= 10,
+        "the picture moves: {changed} of 19 frames changed"
+    );
+    let start = Instant::now();
+    let mut frames = 0;
+    while start.elapsed() < Duration::from_secs(5) {
+        read_part(&mut reader);
+        frames += 1;
+    }
+    let fps = frames as f64 / start.elapsed().as_secs_f64();
+    assert!((fps - 20.0).abs() <= 2.0, "{fps:.1} fps");
+}
+
+#[test]
+fn ffmpeg_decodes_the_stream() {
+    if !tool("ffmpeg", "-version") {
+        return;
+    }
+    let _serial = one_at_a_time();
+    let dir = tempfile::tempdir().unwrap();
+    let served = serve(dir.path());
+    let out = Command::new("ffmpeg")
+        .args(["-hide_banner", "-loglevel", "error", "-f", "mpjpeg", "-i"])
+        .arg(format!("{}/stream.mjpg", served.url))
+        .args(["-frames:v", "20", "-f", "null", "-"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "ffmpeg: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A headless Chromium session driven over WebDriver (chromedriver), so
+/// the test can wait for the page's scripts as a person would.
+struct Browser {
+    driver: Child,
+    base: String,
+    session: String,
+}
+
+impl Browser {
+    fn start(profile: &Path) -> Self {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let driver = Command::new("chromedriver")
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromedriver runs");
+        let base = format!("http://127.0.0.1:{port}");
+        let capabilities = serde_json::json!({"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {
+                "binary": "/usr/bin/chromium",
+                "args": ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                    "--no-first-run", "--disable-background-networking",
+                    "--disable-component-update", "--disable-sync", "--hide-scrollbars",
+                    "--window-size=960,600", format!("--user-data-dir={}", profile.display())]
+            }
+        }}});
+        let mut session = None;
+        for _ in 0..50 {
+            if let Ok(r) = ureq::post(&format!("{base}/session")).send_json(&capabilities) {
+                let v: serde_json::Value = r.into_body().read_json().unwrap();
+                session = Some(v["value"]["sessionId"].as_str().unwrap().to_string());
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        Self {
+            driver,
+            base,
+            session: session.expect("a WebDriver session"),
+        }
+    }
+
+    fn post(&self, path: &str, body: serde_json::Value) -> serde_json::Value {
+        let url = format!("{}/session/{}{path}", self.base, self.session);
+        ureq::post(&url)
+            .send_json(&body)
+            .unwrap()
+            .into_body()
+            .read_json()
+            .unwrap()
+    }
+
+    fn get(&self, path: &str) -> serde_json::Value {
+        let url = format!("{}/session/{}{path}", self.base, self.session);
+        ureq::get(&url)
+            .call()
+            .unwrap()
+            .into_body()
+            .read_json()
+            .unwrap()
+    }
+
+    fn text(&self, css: &str) -> String {
+        let found = self.post(
+            "/element",
+            serde_json::json!({"using": "css selector", "value": css}),
+        );
+        let id = found["value"]
+            .as_object()
+            .unwrap()
+            .values()
+            .next()
+            .unwrap()
+            .as_str()
+            .unwrap()
+            .to_string();
+        self.get(&format!("/element/{id}/text"))["value"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    }
+
+    fn screenshot(&self) -> Vec<u8> {
+        use base64::Engine;
+        let b64 = self.get("/screenshot")["value"]
+            .as_str()
+            .unwrap()
+            .to_string();
+        let png = base64::engine::general_purpose::STANDARD
+            .decode(b64)
+            .unwrap();
+        let decoder = png::Decoder::new(std::io::Cursor::new(png));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
+        // RGBA whatever the PNG's colour type, for comparisons.
+        match info.color_type {
+            png::ColorType::Rgb => buf
+                .chunks(3)
+                .flat_map(|p| [p[0], p[1], p[2], 255])
+                .collect(),
+            _ => buf,
+        }
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = ureq::delete(&format!("{}/session/{}", self.base, self.session)).call();
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+#[test]
+fn headless_chromium_shows_a_live_image_and_telemetry() {
+    if !tool("chromium", "--version") || !tool("chromedriver", "--version") {
+        return;
+    }
+    let _serial = one_at_a_time();
+    let dir = tempfile::tempdir().unwrap();
+    let browser = Browser::start(&dir.path().join("profile"));
+    browser.post("/url", serde_json::json!({"url": "about:blank"}));
+    let blank = browser.screenshot();
+    let served = serve(dir.path());
+    browser.post(
+        "/url",
+        serde_json::json!({"url": format!("{}/", served.url)}),
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    assert_eq!(browser.text("#state"), "live");
+    let first = browser.text("#time");
+    assert!(browser.text("#depth").ends_with(" m"), "depth shown");
+    std::thread::sleep(Duration::from_secs(1));
+    let later = browser.text("#time");
+    assert_ne!(first, later, "the telemetry updates");
+    let page = browser.screenshot();
+    assert_eq!(page.len(), blank.len());
+    // The picture's area (left two thirds) holds a varied image, not the
+    // flat placeholder.
+    let width = page.len() / 4 / 600;
+    let region: Vec<u8> = (100..400)
+        .flat_map(|y| (40..560).map(move |x| (y * width + x) * 4 + 1))
+        .map(|i| page[i])
+        .collect();
+    let mean = region.iter().map(|&v| v as f64).sum::<f64>() / region.len() as f64;
+    let spread = (region
+        .iter()
+        .map(|&v| (v as f64 - mean).powi(2))
+        .sum::<f64>()
+        / region.len() as f64)
+        .sqrt();
+    assert!(
+        mean > 20.0 && spread > 2.0,
+        "the image looks blank: mean {mean:.1}, spread {spread:.1}"
+    );
+    let differing = page
+        .chunks(4)
+        .zip(blank.chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > page.len() / 4 / 4,
+        "the page differs from a blank one"
+    );
+}
