@@ -79,18 +79,21 @@ fn bench(c: &mut Criterion) {
             let mut run = |label: &str, s: &RenderScene| {
                 let name = format!("{w}x{h}/V{visibility}/{label}");
                 group.bench_function(&name, |b| {
-                    b.iter(|| renderer.render_display(black_box(s), w, h).map(|f| f.width))
+                    b.iter(|| renderer.render_display(black_box(s), w, h).map(|f| f.width));
+                    // The GPU's own time for the passes (timestamp queries),
+                    // where the adapter has them: the median of a few frames.
+                    let mut gpu: Vec<_> = (0..5)
+                        .filter_map(|_| renderer.render_display(s, w, h).ok()?.gpu)
+                        .collect();
+                    gpu.sort_by(|a, b| a.total_ms.total_cmp(&b.total_ms));
+                    match gpu.get(gpu.len() / 2) {
+                        Some(g) => println!(
+                            "render/{name}/gpu_ms: {:.2} (shadows {:.1}, prepass {:.1}, scene {:.1}, beams {:.1}, post {:.1})",
+                            g.total_ms, g.shadows_ms, g.prepass_ms, g.scene_ms, g.beams_ms, g.post_ms
+                        ),
+                        None => println!("render/{name}/gpu_ms: n/a (no timestamp queries)"),
+                    }
                 });
-                // The GPU's own time for the passes (timestamp queries), where
-                // the adapter has them: the median of a few frames.
-                let mut gpu: Vec<f64> = (0..5)
-                    .filter_map(|_| renderer.render_display(s, w, h).ok()?.gpu_ms)
-                    .collect();
-                gpu.sort_by(f64::total_cmp);
-                match gpu.get(gpu.len() / 2) {
-                    Some(ms) => println!("render/{name}/gpu_ms: {ms:.2}"),
-                    None => println!("render/{name}/gpu_ms: n/a (no timestamp queries)"),
-                }
             };
             run("1_baseline_scene_through_medium", &s);
             s.surface = true;

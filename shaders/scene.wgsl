@@ -130,7 +130,10 @@ fn ggx(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, roughness: f32) -> f32 {
     let d = a2 / (3.14159265 * base * base);
     let k = (roughness + 1.0) * (roughness + 1.0) / 8.0;
     let g = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
-    let f = 0.04 + 0.96 * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
+    // (1 − cos)^5 by multiplication: pow is an exp2 of a log2 on a CPU.
+    let m = clamp(1.0 - dot(h, v), 0.0, 1.0);
+    let m2 = m * m;
+    let f = 0.04 + 0.96 * m2 * m2 * m;
     return d * g * f / (4.0 * nv * max(nl, 1e-3)) * nl;
 }
 
@@ -222,8 +225,13 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let material = v.attributes.y;
     let sea = frame.attenuation.w;
     let underwater = v.world.y < sea;
-    let g = growth(v.world, niche);
     let hull = u32(material + 0.5) == 0u || u32(material + 0.5) == 4u;
+    // The growth field only where fouling can be: the seabed, the quay and
+    // open water (most of a frame) skip its two noise octaves.
+    var g = 0.0;
+    if (hull && underwater && frame.fouling.x <= 1.0) {
+        g = growth(v.world, niche);
+    }
     let macro_fouled = hull && underwater && g > frame.fouling.x;
     let slimed = hull && underwater && frame.fouling.y >= 0.5;
 

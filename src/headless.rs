@@ -66,7 +66,9 @@ pub fn run_scenario(
 ) -> Result<(), HeadlessError> {
     let scenario = Scenario::load(scenario_path)?;
     let log = InputLog::from_scenario(&scenario);
-    let live = stream.map(|o| Live::start(o, &scenario)).transpose()?;
+    let live = stream
+        .map(|o| Live::start(o, &scenario, false))
+        .transpose()?;
     execute(&log, &scenario_path.display().to_string(), out, live)
 }
 
@@ -108,7 +110,7 @@ fn execute(
         progress.tick(step);
         csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
         match live.as_mut() {
-            Some(l) => l.after_step(sim, row),
+            Some(l) => l.after_step(sim, row, None),
             None => Ok(()),
         }
     })?;

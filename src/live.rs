@@ -15,6 +15,67 @@ use roview_stream::{Stream, StreamConfig, TelemetrySnapshot};
 use crate::headless::HeadlessError;
 use crate::scene_view::{CameraKind, SceneBuilder};
 
+/// The stream's command-line options, shared by `headless` and `view`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct StreamArgs {
+    /// Serve the instructor's stream on this loopback address (e.g.
+    /// 127.0.0.1:8090; port 0 picks one): the viewer page, MJPEG,
+    /// telemetry. The URL is printed.
+    #[arg(long, value_name = "ADDR", conflicts_with = "stream_bind")]
+    pub stream: Option<SocketAddr>,
+    /// Serve the stream on any address (e.g. 0.0.0.0:8090 for the
+    /// classroom network); every request then needs the run's token,
+    /// printed with the URL.
+    #[arg(long, value_name = "ADDR")]
+    pub stream_bind: Option<SocketAddr>,
+    /// Render the pilot's camera into the stream (else telemetry only).
+    #[arg(long)]
+    pub render: bool,
+    /// Stream frame size.
+    #[arg(long, value_name = "WxH", default_value = "960x540", value_parser = crate::render_cmd::parse_size)]
+    pub stream_size: (u32, u32),
+    /// Stream frames per second.
+    #[arg(long, value_name = "N", default_value_t = 20.0)]
+    pub stream_fps: f64,
+    /// Stream JPEG quality, 1–100.
+    #[arg(long, value_name = "Q", default_value_t = 70, value_parser = clap::value_parser!(u8).range(1..=100))]
+    pub stream_quality: u8,
+    /// Most stream viewers at once (more get 503).
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub stream_clients: usize,
+}
+
+impl StreamArgs {
+    /// The options, if a stream was asked for: `--stream` serves loopback
+    /// only, `--stream-bind` any address (with a token).
+    pub fn options(&self, realtime: bool) -> Result<Option<StreamOptions>, HeadlessError> {
+        let usage = |m: String| HeadlessError::Usage(m);
+        let bind = match (self.stream, self.stream_bind) {
+            (Some(a), _) if !a.ip().is_loopback() => {
+                return Err(usage(format!(
+                    "--stream serves loopback only, {a} is not: use --stream-bind {a} to listen there (every request then needs the printed token)"
+                )));
+            }
+            (Some(a), _) | (None, Some(a)) => a,
+            (None, None) if self.render => {
+                return Err(usage(
+                    "--render goes with --stream ADDR or --stream-bind ADDR".into(),
+                ));
+            }
+            (None, None) => return Ok(None),
+        };
+        Ok(Some(StreamOptions {
+            bind,
+            size: self.stream_size,
+            fps: self.stream_fps,
+            quality: self.stream_quality,
+            max_clients: self.stream_clients,
+            render: self.render,
+            realtime,
+        }))
+    }
+}
+
 /// What the user asked of the stream.
 #[derive(Clone, Debug)]
 pub struct StreamOptions {
@@ -37,6 +98,7 @@ pub struct StreamOptions {
 /// The live side of a headless run.
 pub struct Live {
     stream: Stream,
+    /// The headless run's own renderer (a window lends its own instead).
     renderer: Option<Renderer>,
     capture: Capture,
     builder: Option<SceneBuilder>,
@@ -48,10 +110,14 @@ pub struct Live {
 }
 
 impl Live {
-    /// Starts the server (and the renderer, when rendering) and prints
-    /// where to watch.
-    pub fn start(options: StreamOptions, scenario: &Scenario) -> Result<Self, HeadlessError> {
-        let renderer = if options.render {
+    /// Starts the server (and, when rendering without a window's renderer
+    /// to lend, a headless one) and prints where to watch.
+    pub fn start(
+        options: StreamOptions,
+        scenario: &Scenario,
+        windowed: bool,
+    ) -> Result<Self, HeadlessError> {
+        let renderer = if options.render && !windowed {
             Some(Renderer::new_headless().map_err(|e| HeadlessError::Render(e.to_string()))?)
         } else {
             None
@@ -82,15 +148,24 @@ impl Live {
     }
 
     /// After each sim step: pace, and at the stream's cadence render the
-    /// mirror camera and publish the telemetry.
-    pub fn after_step(&mut self, sim: &Sim, row: &Telemetry) -> Result<(), HeadlessError> {
+    /// mirror camera (on `lent`, a window's renderer, else its own) and
+    /// publish the telemetry.
+    pub fn after_step(
+        &mut self,
+        sim: &Sim,
+        row: &Telemetry,
+        lent: Option<&Renderer>,
+    ) -> Result<(), HeadlessError> {
+        let renderer = lent
+            .or(self.renderer.as_ref())
+            .filter(|_| self.options.render);
         if self.options.realtime {
             let due = self.wall_start + Duration::from_secs_f64(row.t_s);
             if let Some(wait) = due.checked_duration_since(Instant::now()) {
                 std::thread::sleep(wait);
             }
         }
-        if let Some(renderer) = &self.renderer
+        if let Some(renderer) = renderer
             && let Some(frame) = self
                 .capture
                 .poll(renderer)
@@ -104,7 +179,7 @@ impl Live {
         }
         self.next_frame_s += 1.0 / self.options.fps;
         self.stream.publish_telemetry(&snapshot(row));
-        let Some(renderer) = &self.renderer else {
+        let Some(renderer) = renderer else {
             return Ok(());
         };
         let builder = self

@@ -39,34 +39,11 @@ enum Commands {
         /// Folder for the outputs (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Serve the instructor's stream on this loopback address (e.g.
-        /// 127.0.0.1:8090; port 0 picks one): the viewer page, MJPEG,
-        /// telemetry. The URL is printed.
-        #[arg(long, value_name = "ADDR", conflicts_with = "stream_bind")]
-        stream: Option<std::net::SocketAddr>,
-        /// Serve the stream on any address (e.g. 0.0.0.0:8090 for the
-        /// classroom network); every request then needs the run's token,
-        /// printed with the URL.
-        #[arg(long, value_name = "ADDR")]
-        stream_bind: Option<std::net::SocketAddr>,
-        /// Render the pilot's camera into the stream (else telemetry only).
-        #[arg(long)]
-        render: bool,
         /// Pace the run to real time (for watching) instead of flat out.
         #[arg(long)]
         realtime: bool,
-        /// Stream frame size.
-        #[arg(long, value_name = "WxH", default_value = "960x540", value_parser = render_cmd::parse_size)]
-        stream_size: (u32, u32),
-        /// Stream frames per second.
-        #[arg(long, value_name = "N", default_value_t = 20.0)]
-        stream_fps: f64,
-        /// Stream JPEG quality, 1–100.
-        #[arg(long, value_name = "Q", default_value_t = 70, value_parser = clap::value_parser!(u8).range(1..=100))]
-        stream_quality: u8,
-        /// Most stream viewers at once (more get 503).
-        #[arg(long, value_name = "N", default_value_t = 8)]
-        stream_clients: usize,
+        #[command(flatten)]
+        stream: live::StreamArgs,
     },
     /// Render one moment of a scenario headless to a PNG: the pilot's view,
     /// a chase or an orbit camera, or the fouling-mask and range tool views.
@@ -111,6 +88,8 @@ enum Commands {
         /// itself, to this PNG.
         #[arg(long, value_name = "F.png", requires = "frames")]
         screenshot: Option<PathBuf>,
+        #[command(flatten)]
+        stream: live::StreamArgs,
     },
     /// List the installed vessels (assets/vessels, or $ROVIEW_ASSETS/vessels)
     /// with their component counts; check a new vessel file; export a
@@ -144,27 +123,6 @@ enum Commands {
     },
 }
 
-/// The stream's address from `--stream` (loopback only) or `--stream-bind`
-/// (any, with a token), and the flags that only make sense with one.
-fn stream_options(
-    stream: Option<std::net::SocketAddr>,
-    bind: Option<std::net::SocketAddr>,
-    render: bool,
-    realtime: bool,
-) -> Result<Option<std::net::SocketAddr>, headless::HeadlessError> {
-    let usage = |m: &str| headless::HeadlessError::Usage(m.to_string());
-    match (stream, bind) {
-        (Some(a), _) if !a.ip().is_loopback() => Err(usage(&format!(
-            "--stream serves loopback only, {a} is not: use --stream-bind {a} to listen there (every request then needs the printed token)"
-        ))),
-        (Some(a), _) | (None, Some(a)) => Ok(Some(a)),
-        (None, None) if render || realtime => Err(usage(
-            "--render and --realtime go with --stream ADDR or --stream-bind ADDR",
-        )),
-        (None, None) => Ok(None),
-    }
-}
-
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(
@@ -180,26 +138,15 @@ fn main() -> ExitCode {
         Some(Commands::Headless {
             scenario,
             out,
-            stream,
-            stream_bind,
-            render,
             realtime,
-            stream_size,
-            stream_fps,
-            stream_quality,
-            stream_clients,
-        }) => stream_options(stream, stream_bind, render, realtime).and_then(|bind| {
-            let options = bind.map(|bind| live::StreamOptions {
-                bind,
-                size: stream_size,
-                fps: stream_fps,
-                quality: stream_quality,
-                max_clients: stream_clients,
-                render,
-                realtime,
-            });
-            headless::run_scenario(&scenario, &out, options)
-        }),
+            stream,
+        }) => match (stream.options(realtime), realtime) {
+            (Ok(None), true) => Err(headless::HeadlessError::Usage(
+                "--realtime goes with --stream ADDR or --stream-bind ADDR".into(),
+            )),
+            (Ok(options), _) => headless::run_scenario(&scenario, &out, options),
+            (Err(e), _) => Err(e),
+        },
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
         Some(Commands::Render {
             scenario,
@@ -222,12 +169,16 @@ fn main() -> ExitCode {
             size,
             frames,
             screenshot,
-        }) => view_cmd::run(view_cmd::ViewArgs {
-            scenario,
-            camera,
-            frames,
-            size,
-            screenshot,
+            stream,
+        }) => stream.options(false).and_then(|stream| {
+            view_cmd::run(view_cmd::ViewArgs {
+                scenario,
+                camera,
+                frames,
+                size,
+                screenshot,
+                stream,
+            })
         }),
         Some(Commands::Vessels {
             json,

@@ -18,6 +18,7 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::headless::HeadlessError;
+use crate::live::{Live, StreamOptions};
 use crate::scene_view::{CameraKind, SceneBuilder};
 
 /// What the user asked for.
@@ -33,6 +34,10 @@ pub struct ViewArgs {
     /// Write the last presented frame, read back from the window's own
     /// swapchain, to this PNG (with `frames`).
     pub screenshot: Option<PathBuf>,
+    /// Serve the instructor's stream too: the mirror camera renders on the
+    /// window's device at the stream's cadence, whatever the window's
+    /// frame rate.
+    pub stream: Option<StreamOptions>,
 }
 
 /// Most sim time one frame may catch up, s: after a stall (a window drag)
@@ -56,6 +61,7 @@ struct App {
     owed_s: f64,
     presented: u64,
     lights: bool,
+    live: Option<Live>,
     error: Option<HeadlessError>,
 }
 
@@ -78,7 +84,11 @@ impl App {
                 self.command = *c;
                 self.next_change += 1;
             }
-            self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
+            let row = self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
+            if let Some(live) = self.live.as_mut() {
+                let lent = self.renderer.as_ref().map(|r| &r.renderer);
+                live.after_step(&self.sim, &row, lent)?;
+            }
             self.step += 1;
             self.owed_s -= step_s;
         }
@@ -204,6 +214,11 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
     let log = InputLog::from_scenario(&scenario);
     let sim = Sim::new(log.config.clone()).map_err(HeadlessError::Sim)?;
     let builder = SceneBuilder::new(&sim, &scenario);
+    let live = args
+        .stream
+        .clone()
+        .map(|o| Live::start(o, &scenario, true))
+        .transpose()?;
     let event_loop = EventLoop::new()
         .map_err(|e| HeadlessError::Render(format!("no window system to open a window on: {e}")))?;
     event_loop.set_control_flow(ControlFlow::Poll);
@@ -222,6 +237,7 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
         owed_s: 0.0,
         presented: 0,
         lights: scenario.render.lights,
+        live,
         error: None,
     };
     event_loop

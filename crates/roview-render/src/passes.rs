@@ -13,7 +13,9 @@ use crate::renderer::{
     Renderer, SNOW_BOX_HALF_M, SNOW_SPECK_RADIUS_M, SNOW_SPECKS_CLEAR, SURFACE_HALF_EXTENT_M,
     SURFACE_SPACING_M, SideLampUniform, SnowUniform, WavesUniform, draw_range_m,
 };
-use crate::resources::{BEAM_DIVISOR, GpuMesh, Readback, Resources, TargetKey, Targets, upload};
+use crate::resources::{
+    BEAM_DIVISOR, GpuMesh, GpuTimes, Mark, Readback, Resources, TargetKey, Targets, upload,
+};
 use crate::scene::{RenderScene, View};
 
 /// A frame as the product shows it: 8-bit sRGB RGBA after post, at the
@@ -29,6 +31,8 @@ pub struct DisplayFrame {
     /// GPU time of the frame's passes, ms, where the adapter has
     /// timestamp queries.
     pub gpu_ms: Option<f64>,
+    /// The same per stage.
+    pub gpu: Option<GpuTimes>,
     /// Meshes drawn (after range-limited culling).
     pub meshes_drawn: usize,
 }
@@ -98,7 +102,8 @@ impl Renderer {
         let gpu_ms = self
             .timestamps
             .as_ref()
-            .and_then(|t| t.read_ms(&self.device));
+            .and_then(|t| t.read(&self.device))
+            .map(|g| g.total_ms);
         Ok(Frame {
             width,
             height,
@@ -130,14 +135,13 @@ impl Renderer {
         let rgba = display
             .wait_rows(&self.device)
             .map_err(RenderError::Readback)?;
+        let gpu = self.timestamps.as_ref().and_then(|t| t.read(&self.device));
         Ok(DisplayFrame {
             width,
             height,
             rgba,
-            gpu_ms: self
-                .timestamps
-                .as_ref()
-                .and_then(|t| t.read_ms(&self.device)),
+            gpu_ms: gpu.map(|g| g.total_ms),
+            gpu,
             meshes_drawn,
         })
     }
@@ -230,9 +234,12 @@ impl Renderer {
         let res = &*res;
         let targets = res.targets(key);
         let (width, height) = (key.0, key.1);
-        if let Some(t) = &self.timestamps {
-            t.mark(encoder, 0);
-        }
+        let mark = |encoder: &mut wgpu::CommandEncoder, m: Mark| {
+            if let Some(t) = &self.timestamps {
+                t.mark(encoder, m);
+            }
+        };
+        mark(encoder, Mark::Start);
         let uniform = Self::uniform(scene, width, height);
         let ubuf = upload(
             device,
@@ -310,12 +317,14 @@ impl Renderer {
         let (beam_steps, _, _) = scene.quality.settings();
         let beams = scene.beams && lit && underwater && beam_steps > 0 && scene.view == View::Final;
         let lamps_bind = self.shadow_passes(encoder, scene, &meshes, beams, res);
+        mark(encoder, Mark::Shadows);
         {
             let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
             pass.set_pipeline(&self.prepass_pipeline);
             pass.set_bind_group(0, &bind, &[]);
             draw_meshes(&mut pass, &meshes);
         }
+        mark(encoder, Mark::Prepass);
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -372,6 +381,7 @@ impl Renderer {
                 pass.draw(0..3, 0..specks);
             }
         }
+        mark(encoder, Mark::Scene);
         // The product's paths add the beams in post (one full-size pass
         // fewer); the linear readback gets them composited into the
         // radiance.
@@ -382,6 +392,7 @@ impl Renderer {
                 self.beam_composite(encoder, targets, &bind, &lamps_bind);
             }
         }
+        mark(encoder, Mark::Beams);
         let post_view = match post {
             PostTo::Nowhere => None,
             PostTo::Offscreen => Some((&targets.display_view, &self.post_pipeline)),
@@ -397,7 +408,7 @@ impl Renderer {
             self.post_pass(encoder, scene, targets, out, beam_gain);
         }
         if let Some(t) = &self.timestamps {
-            t.mark(encoder, 1);
+            t.mark(encoder, Mark::End);
             t.resolve(encoder);
         }
         meshes.len()
@@ -420,24 +431,16 @@ impl Renderer {
                 resource: wgpu::BindingResource::TextureView(&targets.range_view),
             }],
         });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("beams"),
-                color_attachments: &[Some(color_attachment(
-                    &targets.beam_view,
-                    wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                ))],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.beam_pipeline);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, lamps, &[]);
-            pass.set_bind_group(2, &inputs, &[]);
-            pass.draw(0..3, 0..1);
-        }
+        fullscreen(
+            encoder,
+            "beams",
+            (
+                &targets.beam_view,
+                wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+            ),
+            &self.beam_pipeline,
+            &[frame, lamps, &inputs],
+        );
     }
 
     /// Adds the beams to the radiance with a bilinear upsample.
@@ -463,22 +466,13 @@ impl Renderer {
                 },
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("beam composite"),
-            color_attachments: &[Some(color_attachment(
-                &targets.radiance_view,
-                wgpu::LoadOp::Load,
-            ))],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.composite_pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, lamps, &[]);
-        pass.set_bind_group(2, &composite, &[]);
-        pass.draw(0..3, 0..1);
+        fullscreen(
+            encoder,
+            "beam composite",
+            (&targets.radiance_view, wgpu::LoadOp::Load),
+            &self.composite_pipeline,
+            &[frame, lamps, &composite],
+        );
     }
 
     /// Post: exposure and tone map always; the grade, blur, grain and
@@ -542,20 +536,13 @@ impl Renderer {
                 },
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("post"),
-            color_attachments: &[Some(color_attachment(
-                view,
-                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-            ))],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &bind, &[]);
-        pass.draw(0..3, 0..1);
+        fullscreen(
+            encoder,
+            "post",
+            (view, wgpu::LoadOp::Clear(wgpu::Color::BLACK)),
+            pipeline,
+            &[&bind],
+        );
     }
 
     /// Renders each side lamp's shadow map and returns the scene pass's
@@ -689,6 +676,30 @@ impl Renderer {
             ],
         })
     }
+}
+
+/// One screen-covering triangle into `target` with `pipeline` and its
+/// bind groups in order.
+fn fullscreen(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    (view, load): (&wgpu::TextureView, wgpu::LoadOp<wgpu::Color>),
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(color_attachment(view, load))],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    for (i, g) in groups.iter().enumerate() {
+        pass.set_bind_group(i as u32, *g, &[]);
+    }
+    pass.draw(0..3, 0..1);
 }
 
 fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh]) {

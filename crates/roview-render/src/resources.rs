@@ -355,6 +355,38 @@ impl Readback {
     }
 }
 
+/// GPU time of one frame, ms, in total and per stage, from timestamp
+/// queries (where the adapter has them).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuTimes {
+    /// The whole frame.
+    pub total_ms: f64,
+    /// The side lamps' shadow maps.
+    pub shadows_ms: f64,
+    /// The depth prepass.
+    pub prepass_ms: f64,
+    /// The scene pass: meshes, surface, backdrop, snow.
+    pub scene_ms: f64,
+    /// The beams (and their composite on the linear path).
+    pub beams_ms: f64,
+    /// Post.
+    pub post_ms: f64,
+}
+
+/// Where the frame's timestamps are written: the start and after each
+/// stage of `GpuTimes`.
+#[derive(Clone, Copy)]
+pub(crate) enum Mark {
+    Start = 0,
+    Shadows = 1,
+    Prepass = 2,
+    Scene = 3,
+    Beams = 4,
+    End = 5,
+}
+
+const MARKS: u32 = 6;
+
 /// GPU timestamps round a frame's passes, where the adapter has them.
 pub(crate) struct Timestamps {
     set: wgpu::QuerySet,
@@ -371,12 +403,12 @@ impl Timestamps {
         let set = device.create_query_set(&wgpu::QuerySetDescriptor {
             label: Some("frame timestamps"),
             ty: wgpu::QueryType::Timestamp,
-            count: 2,
+            count: MARKS,
         });
         let buffer = |usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("timestamps"),
-                size: 16,
+                size: 8 * MARKS as u64,
                 usage,
                 mapped_at_creation: false,
             })
@@ -389,12 +421,12 @@ impl Timestamps {
         })
     }
 
-    /// An empty compute pass that writes timestamp `index` (0: start,
-    /// 1: end), so the figure spans every pass between.
-    pub fn mark(&self, encoder: &mut wgpu::CommandEncoder, index: u32) {
+    /// An empty compute pass that writes the timestamp of `mark`, so each
+    /// figure spans the passes encoded between two marks.
+    pub fn mark(&self, encoder: &mut wgpu::CommandEncoder, mark: Mark) {
         let writes = wgpu::ComputePassTimestampWrites {
             query_set: &self.set,
-            beginning_of_pass_write_index: Some(index),
+            beginning_of_pass_write_index: Some(mark as u32),
             end_of_pass_write_index: None,
         };
         drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -405,13 +437,12 @@ impl Timestamps {
 
     /// Encodes the resolve and the copy to the mappable buffer.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+        encoder.resolve_query_set(&self.set, 0..MARKS, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 8 * MARKS as u64);
     }
 
-    /// The GPU time between the marks, ms (after the frame's submission
-    /// has completed).
-    pub fn read_ms(&self, device: &wgpu::Device) -> Option<f64> {
+    /// The frame's GPU times (after its submission has completed).
+    pub fn read(&self, device: &wgpu::Device) -> Option<GpuTimes> {
         let slice = self.read.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
         device
@@ -420,13 +451,25 @@ impl Timestamps {
                 timeout: None,
             })
             .ok()?;
-        let ticks = {
+        let ticks: Vec<u64> = {
             let data = slice.get_mapped_range().ok()?;
-            let t0 = u64::from_le_bytes(data[0..8].try_into().ok()?);
-            let t1 = u64::from_le_bytes(data[8..16].try_into().ok()?);
-            t1.checked_sub(t0)
+            data.chunks_exact(8)
+                .map(|b| u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
+                .collect()
         };
         self.read.unmap();
-        Some(ticks? as f64 * self.period_ns as f64 * 1e-6)
+        let ms = |a: Mark, b: Mark| {
+            ticks[b as usize].saturating_sub(ticks[a as usize]) as f64
+                * self.period_ns as f64
+                * 1e-6
+        };
+        Some(GpuTimes {
+            total_ms: ms(Mark::Start, Mark::End),
+            shadows_ms: ms(Mark::Start, Mark::Shadows),
+            prepass_ms: ms(Mark::Shadows, Mark::Prepass),
+            scene_ms: ms(Mark::Prepass, Mark::Scene),
+            beams_ms: ms(Mark::Scene, Mark::Beams),
+            post_ms: ms(Mark::Beams, Mark::End),
+        })
     }
 }

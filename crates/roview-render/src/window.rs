@@ -203,6 +203,7 @@ impl WindowRenderer {
             height,
             rgba,
             gpu_ms: None,
+            gpu: None,
             meshes_drawn,
         })
     }

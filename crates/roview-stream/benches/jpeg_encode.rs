@@ -37,14 +37,25 @@ fn bench(c: &mut Criterion) {
         .sample_size(30)
         .measurement_time(Duration::from_secs(4));
     group.bench_function("960x540_q70/jpeg_encoder", |b| {
-        b.iter(|| roview_stream::encode_jpeg(black_box(&rgba), W, H, 70).map(|j| j.len()))
+        b.iter(|| {
+            roview_stream::encode_jpeg(black_box(&rgba), W, H, 70)
+                .expect("jpeg-encoder encodes RGBA")
+                .len()
+        })
     });
+    // The image crate's encoder takes no alpha: it gets the frame as RGB,
+    // converted outside the timing (in its favour).
+    let rgb: Vec<u8> = rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
     group.bench_function("960x540_q70/image_crate", |b| {
         b.iter(|| {
             let mut out = Vec::new();
             image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, 70)
-                .encode(black_box(&rgba), W, H, image::ExtendedColorType::Rgba8)
-                .map(|()| out.len())
+                .encode(black_box(&rgb), W, H, image::ExtendedColorType::Rgb8)
+                .expect("the image crate encodes RGB");
+            out.len()
         })
     });
     group.finish();

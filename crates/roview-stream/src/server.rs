@@ -48,13 +48,17 @@ pub(crate) fn spawn(
         .name("roview-http".into())
         .spawn(move || {
             runtime.block_on(async move {
-                let served = axum::serve(listener, app)
-                    .with_graceful_shutdown(async move {
-                        let _ = stopped.await;
-                    })
-                    .await;
-                if let Err(e) = served {
-                    tracing::warn!("the stream server stopped: {e}");
+                // Not a graceful shutdown: MJPEG and event streams never end
+                // by themselves, so waiting for them would never return.
+                // Dropping the server stops accepting; the connections'
+                // tasks go with the runtime below.
+                tokio::select! {
+                    served = axum::serve(listener, app) => {
+                        if let Err(e) = served {
+                            tracing::warn!("the stream server stopped: {e}");
+                        }
+                    }
+                    _ = stopped => {}
                 }
             });
             // Streams to viewers never end by themselves: do not wait.

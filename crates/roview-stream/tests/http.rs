@@ -304,3 +304,26 @@ fn a_thousand_bad_requests_leave_it_serving() {
     let health = ureq::get(&url(&stream, "/health")).call();
     assert!(health.is_ok(), "still serving: {health:?}");
 }
+
+#[test]
+fn stopping_with_viewers_connected_returns_promptly() {
+    let _serial = one_at_a_time();
+    let stream = Arc::new(Stream::start(config()).unwrap());
+    let producer = Producer::start(stream.clone());
+    let response = ureq::get(&url(&stream, "/stream.mjpg")).call().unwrap();
+    let mut reader = BufReader::new(response.into_body().into_reader());
+    read_part(&mut reader).unwrap();
+    let _events = ureq::get(&url(&stream, "/telemetry")).call().unwrap();
+    producer.finish();
+    let stream = Arc::try_unwrap(stream).ok().expect("the only owner");
+    let start = Instant::now();
+    drop(stream);
+    assert!(
+        start.elapsed() < Duration::from_secs(2),
+        "stopping took {:?} with a viewer connected",
+        start.elapsed()
+    );
+    // The viewer's stream has ended.
+    let mut rest = Vec::new();
+    let _ = reader.read_to_end(&mut rest);
+}
