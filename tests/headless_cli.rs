@@ -390,3 +390,46 @@ fn bad_tether_and_obstacle_sections_name_their_field() {
     ];
     assert_refused(dir.path(), &cases);
 }
+
+#[test]
+fn the_stream_listens_off_loopback_only_when_asked_with_stream_bind() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets/scenarios/surge-and-turn.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["headless", "--scenario"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.path())
+        .args(["--stream", "0.0.0.0:0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--stream-bind"), "{err}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["headless", "--scenario"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.path())
+        .arg("--realtime")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "--realtime needs a stream");
+    // Telemetry only, flat out, on loopback: the run completes and says
+    // where it streamed.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["headless", "--scenario"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.path())
+        .args(["--stream", "127.0.0.1:0"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("streaming at http://127.0.0.1:"));
+}

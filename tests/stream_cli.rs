@@ -32,13 +32,17 @@ impl Drop for Served {
 }
 
 fn serve(out: &Path) -> Served {
+    serve_on(out, "127.0.0.1:0")
+}
+
+fn serve_on(out: &Path, addr: &str) -> Served {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios/tether-drill.toml");
     let mut child = Command::new(env!("CARGO_BIN_EXE_roview"))
         .args(["headless", "--scenario"])
         .arg(&scenario)
         .arg("--out")
         .arg(out)
-        .args(["--stream", "127.0.0.1:0", "--render", "--realtime"])
+        .args(["--stream", addr, "--render", "--realtime"])
         .args(["--stream-size", "320x180"])
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -316,4 +320,38 @@ fn headless_chromium_shows_a_live_image_and_telemetry() {
         differing > page.len() / 4 / 4,
         "the page differs from a blank one"
     );
+}
+
+#[test]
+fn the_viewer_page_reconnects_when_the_simulator_restarts() {
+    if !tool("chromium", "--version") || !tool("chromedriver", "--version") {
+        return;
+    }
+    let _serial = one_at_a_time();
+    let dir = tempfile::tempdir().unwrap();
+    let browser = Browser::start(&dir.path().join("profile"));
+    let first = serve(dir.path());
+    let addr = first.url.trim_start_matches("http://").to_string();
+    browser.post(
+        "/url",
+        serde_json::json!({"url": format!("{}/", first.url)}),
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    assert_eq!(browser.text("#state"), "live");
+    drop(first);
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(
+        browser.text("#state").contains("not reachable"),
+        "the page sees the simulator go"
+    );
+    let _second = serve_on(&dir.path().join("again"), &addr);
+    let start = Instant::now();
+    while browser.text("#state") != "live" {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "the page did not reconnect: {}",
+            browser.text("#state")
+        );
+        std::thread::sleep(Duration::from_millis(250));
+    }
 }
