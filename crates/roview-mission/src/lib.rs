@@ -1,0 +1,438 @@
+//! The photo-survey mission (paper section 5.1): which inspection points a
+//! photograph captures, what each capture scores, and the dive's grade.
+//!
+//! It reads the world (the vessel's inspection points, the harbour's
+//! colliders) and the camera, and never writes back into physics. May
+//! depend on glam, parry3d (occlusion rays), roview-vessel (points and
+//! colliders) and serde.
+//!
+//! The capture rules, each a documented parameter of [`MissionParams`]:
+//! a point is capturable when (i) the camera is within its capture range
+//! (the vessel file's radius × the globally tightened
+//! [`roview_vessel::CAPTURE_RANGE_FACTOR`]), (ii) it projects in front of
+//! the camera and inside the viewport less an inset margin, and (iii) a ray
+//! from the camera to it meets no collider — except the point's own part
+//! (the fitting itself), and the hull plating within
+//! [`MissionParams::plate_allowance_m`] of the point (the plate it sits on).
+//! The vehicle has no collider here, so it never occludes. A rudder in front
+//! of an anode does, and so does the hull's far side.
+
+use glam::Vec3;
+use parry3d::query::Ray;
+use parry3d::shape::SharedShape;
+use roview_vessel::{CAPTURE_RANGE_FACTOR, Category, Harbour, HarbourPart, InspectionPoint};
+use serde::Serialize;
+
+/// Points added to a capture's base for quality 1: `base + ⌊50 · q⌋`.
+pub const QUALITY_POINTS: u32 = 50;
+
+/// The mission's tunable rules.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MissionParams {
+    /// Capture range as a fraction of each point's capture radius.
+    pub capture_range_factor: f32,
+    /// Inset margin of the viewport, as a fraction of its half-width and
+    /// half-height on each side: 0.1 keeps the outer tenth out of bounds.
+    pub inset_margin: f32,
+    /// Distance, as a fraction of the capture range, at or inside which the
+    /// proximity term is 1 (it falls linearly to 0 at the range).
+    pub close_fraction: f32,
+    /// Hull plating this close to a point (m, along the ray) is the plate
+    /// the point sits on and does not occlude it.
+    pub plate_allowance_m: f32,
+}
+
+impl Default for MissionParams {
+    fn default() -> Self {
+        Self {
+            capture_range_factor: CAPTURE_RANGE_FACTOR,
+            inset_margin: 0.1,
+            close_fraction: 0.25,
+            plate_allowance_m: 0.3,
+        }
+    }
+}
+
+/// The pilot's camera, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraView {
+    /// Eye position, m.
+    pub position: Vec3,
+    /// Viewing direction.
+    pub forward: Vec3,
+    /// Up direction.
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    /// Width over height.
+    pub aspect: f32,
+}
+
+impl CameraView {
+    /// Where `p` falls on screen: (x, y) in [−1, 1] across the viewport
+    /// (right, up) and the depth along the view axis, m; `None` behind the
+    /// camera.
+    pub fn project(&self, p: Vec3) -> Option<(f32, f32, f32)> {
+        let f = self.forward.normalize();
+        let r = f.cross(self.up).normalize();
+        let u = r.cross(f);
+        let d = p - self.position;
+        let depth = d.dot(f);
+        if depth <= 1e-4 {
+            return None;
+        }
+        let half_h = (0.5 * self.fov_y_deg.to_radians()).tan();
+        let half_w = half_h * self.aspect;
+        Some((
+            d.dot(r) / (depth * half_w),
+            d.dot(u) / (depth * half_h),
+            depth,
+        ))
+    }
+}
+
+/// What a collider is, for the occlusion rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "kind", content = "index")]
+pub enum Occluder {
+    /// The hull plating.
+    Hull,
+    /// The vessel's part with this index (a rudder, an anode, …).
+    Part(usize),
+    /// Harbour structure: seabed, quay, fenders, pier, piles.
+    Structure,
+}
+
+/// The world's colliders as the capture rule sees them.
+pub struct Occluders {
+    shapes: Vec<(Occluder, parry3d::math::Pose, SharedShape)>,
+}
+
+impl Occluders {
+    /// Colliders given directly (tests, other worlds).
+    pub fn new(shapes: Vec<(Occluder, parry3d::math::Pose, SharedShape)>) -> Self {
+        Self { shapes }
+    }
+
+    /// The harbour's colliders: its structures, the hull and the vessel's
+    /// parts in order.
+    pub fn from_harbour(harbour: &Harbour) -> Self {
+        let mut part = 0;
+        let shapes = harbour
+            .colliders()
+            .iter()
+            .map(|(kind, pose, shape)| {
+                let who = match kind {
+                    HarbourPart::Hull => Occluder::Hull,
+                    HarbourPart::Component => {
+                        part += 1;
+                        Occluder::Part(part - 1)
+                    }
+                    _ => Occluder::Structure,
+                };
+                (who, *pose, shape.clone())
+            })
+            .collect();
+        Self { shapes }
+    }
+
+    /// The first collider between `from` and `point` that occludes it, by
+    /// the rule in the crate docs.
+    pub fn blocking(
+        &self,
+        from: Vec3,
+        point: &InspectionPoint,
+        params: &MissionParams,
+    ) -> Option<Occluder> {
+        let to = point.position_m - from;
+        let length = to.length();
+        if length <= 1e-4 {
+            return None;
+        }
+        let ray = Ray::new(from, to / length);
+        // Parts may stand right by the point (a rudder a hand's width from
+        // an anode), so they count to within a centimetre of it.
+        let part_reach = (length - 0.01).max(0.0);
+        let plate_reach = (length - params.plate_allowance_m).max(0.0);
+        let mut nearest: Option<(f32, Occluder)> = None;
+        for (who, pose, shape) in &self.shapes {
+            let reach = match who {
+                Occluder::Part(i) if point.part == Some(*i) => continue,
+                Occluder::Hull => plate_reach,
+                _ => part_reach,
+            };
+            if let Some(t) = shape.cast_ray(pose, &ray, reach, true)
+                && nearest.is_none_or(|(n, _)| t < n)
+            {
+                nearest = Some((t, *who));
+            }
+        }
+        nearest.map(|(_, who)| who)
+    }
+}
+
+/// Why a point is not capturable from where the camera is.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum Rejection {
+    /// Farther than its capture range.
+    OutOfRange {
+        /// Distance from the camera, m.
+        distance_m: f32,
+        /// The capture range, m.
+        range_m: f32,
+    },
+    /// Behind the camera.
+    BehindCamera,
+    /// In front, but outside the viewport less its inset margin.
+    OutsideMargin,
+    /// Something is in the way.
+    Occluded {
+        /// What.
+        by: Occluder,
+    },
+}
+
+/// How well a capturable point is framed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Framing {
+    /// 1 at the centre of the frame, falling linearly to 0 at the inset
+    /// margin: 1 − max(|x|, |y|) / (1 − margin), with x, y in [−1, 1].
+    pub c_centre: f32,
+    /// 1 at `close_fraction` of the capture range or nearer, falling
+    /// linearly to 0 at the range.
+    pub c_proximity: f32,
+    /// 0.6 · c_centre + 0.4 · c_proximity.
+    pub quality: f32,
+    /// Distance from the camera, m.
+    pub distance_m: f32,
+}
+
+/// `quality = 0.6 · c_centre + 0.4 · c_proximity` (paper section 5.1).
+pub fn quality(c_centre: f32, c_proximity: f32) -> f32 {
+    0.6 * c_centre + 0.4 * c_proximity
+}
+
+/// `score = base + ⌊50 · quality⌋` (paper section 5.1).
+pub fn capture_score(base: u32, quality: f32) -> u32 {
+    base + (QUALITY_POINTS as f32 * quality.clamp(0.0, 1.0)).floor() as u32
+}
+
+/// Whether the camera captures `point` now, and how well framed it is.
+pub fn assess(
+    point: &InspectionPoint,
+    camera: &CameraView,
+    occluders: &Occluders,
+    params: &MissionParams,
+) -> Result<Framing, Rejection> {
+    let distance_m = camera.position.distance(point.position_m);
+    let range_m = point.capture_radius_m * params.capture_range_factor;
+    if distance_m > range_m {
+        return Err(Rejection::OutOfRange {
+            distance_m,
+            range_m,
+        });
+    }
+    let (x, y, _) = camera
+        .project(point.position_m)
+        .ok_or(Rejection::BehindCamera)?;
+    let inner = 1.0 - params.inset_margin;
+    let off_centre = x.abs().max(y.abs());
+    if off_centre > inner {
+        return Err(Rejection::OutsideMargin);
+    }
+    if let Some(by) = occluders.blocking(camera.position, point, params) {
+        return Err(Rejection::Occluded { by });
+    }
+    let c_centre = (1.0 - off_centre / inner).clamp(0.0, 1.0);
+    let close = params.close_fraction * range_m;
+    let c_proximity = ((range_m - distance_m) / (range_m - close)).clamp(0.0, 1.0);
+    Ok(Framing {
+        c_centre,
+        c_proximity,
+        quality: quality(c_centre, c_proximity),
+        distance_m,
+    })
+}
+
+/// The dive's letter grade.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Grade {
+    /// Rating ≥ 0.90: everything found, nearly all well framed.
+    S,
+    /// ≥ 0.80.
+    A,
+    /// ≥ 0.65.
+    B,
+    /// ≥ 0.50.
+    C,
+    /// Below 0.50.
+    D,
+}
+
+impl Grade {
+    /// Lower bounds of S, A, B and C on the rating; below the last is D.
+    /// A full survey with every capture of middling framing (quality 0.5,
+    /// base 100) rates 0.6 + 0.4 · 125/150 ≈ 0.93: S needs the whole hull
+    /// and decent framing; missing a fifth of the points caps the rating
+    /// near 0.8.
+    pub const THRESHOLDS: [(Grade, f64); 4] = [
+        (Grade::S, 0.90),
+        (Grade::A, 0.80),
+        (Grade::B, 0.65),
+        (Grade::C, 0.50),
+    ];
+
+    /// The grade of a rating.
+    pub fn of(rating: f64) -> Self {
+        Self::THRESHOLDS
+            .iter()
+            .find(|(_, min)| rating >= *min)
+            .map_or(Grade::D, |(g, _)| *g)
+    }
+}
+
+/// `rating = 0.6 · captured/total + 0.4 · score/score_max` (paper 5.1).
+pub fn rating(captured: usize, total: usize, score: u32, score_max: u32) -> f64 {
+    if total == 0 || score_max == 0 {
+        return 0.0;
+    }
+    0.6 * captured as f64 / total as f64 + 0.4 * score as f64 / score_max as f64
+}
+
+/// One point captured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaptureRecord {
+    /// The point's index in the vessel's list.
+    pub point: usize,
+    /// Its name.
+    pub name: String,
+    /// Its category.
+    pub category: Category,
+    /// Its base points.
+    pub base: u32,
+    /// How it was framed.
+    #[serde(flatten)]
+    pub framing: Framing,
+    /// base + ⌊50 · quality⌋.
+    pub score: u32,
+    /// When, s of mission time.
+    pub time_s: f64,
+}
+
+/// The survey of one vessel.
+pub struct Mission {
+    points: Vec<InspectionPoint>,
+    params: MissionParams,
+    captured: Vec<Option<CaptureRecord>>,
+    started_s: f64,
+    ended_s: Option<f64>,
+}
+
+/// The mission's summary, for results.json and the results screen.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MissionResults {
+    /// Inspection points on the vessel.
+    pub total: usize,
+    /// Points captured.
+    pub captured: usize,
+    /// Points scored.
+    pub score: u32,
+    /// The most points possible: Σ (base + 50).
+    pub score_max: u32,
+    /// 0.6 · captured/total + 0.4 · score/score_max.
+    pub rating: f64,
+    /// The letter grade.
+    pub grade: Grade,
+    /// Dive time, s.
+    pub dive_s: f64,
+    /// Per point captured, in point order.
+    pub captures: Vec<CaptureRecord>,
+}
+
+impl Mission {
+    /// A survey of these points starting at `time_s`.
+    pub fn new(points: Vec<InspectionPoint>, params: MissionParams, time_s: f64) -> Self {
+        Self {
+            captured: vec![None; points.len()],
+            points,
+            params,
+            started_s: time_s,
+            ended_s: None,
+        }
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[InspectionPoint] {
+        &self.points
+    }
+
+    /// The shutter: every point not yet captured that the camera captures
+    /// now is marked and scored. Returns the new captures (empty when none,
+    /// or once the mission has ended).
+    pub fn capture(
+        &mut self,
+        camera: &CameraView,
+        occluders: &Occluders,
+        time_s: f64,
+    ) -> Vec<CaptureRecord> {
+        if self.ended_s.is_some() {
+            return Vec::new();
+        }
+        let mut new = Vec::new();
+        for (i, p) in self.points.iter().enumerate() {
+            if self.captured[i].is_some() {
+                continue;
+            }
+            if let Ok(framing) = assess(p, camera, occluders, &self.params) {
+                let record = CaptureRecord {
+                    point: i,
+                    name: p.name.clone(),
+                    category: p.category,
+                    base: p.base_points,
+                    score: capture_score(p.base_points, framing.quality),
+                    framing,
+                    time_s: time_s - self.started_s,
+                };
+                self.captured[i] = Some(record.clone());
+                new.push(record);
+            }
+        }
+        if self.captured.iter().all(Option::is_some) {
+            self.ended_s = Some(time_s);
+        }
+        new
+    }
+
+    /// Ends the dive (the pilot surfaces); no capture counts after.
+    pub fn end(&mut self, time_s: f64) {
+        self.ended_s.get_or_insert(time_s);
+    }
+
+    /// Whether the mission is over (all captured, or ended).
+    pub fn is_over(&self) -> bool {
+        self.ended_s.is_some()
+    }
+
+    /// The summary as of `time_s` (or the end).
+    pub fn results(&self, time_s: f64) -> MissionResults {
+        let captures: Vec<CaptureRecord> = self.captured.iter().flatten().cloned().collect();
+        let score = captures.iter().map(|c| c.score).sum();
+        let score_max = self
+            .points
+            .iter()
+            .map(|p| p.base_points + QUALITY_POINTS)
+            .sum();
+        let rating = rating(captures.len(), self.points.len(), score, score_max);
+        MissionResults {
+            total: self.points.len(),
+            captured: captures.len(),
+            score,
+            score_max,
+            rating,
+            grade: Grade::of(rating),
+            dive_s: self.ended_s.unwrap_or(time_s) - self.started_s,
+            captures,
+        }
+    }
+}
