@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use roview_sim::{InputLog, Scenario, SimError, Telemetry, run_observed};
 
 use crate::live::{Live, StreamOptions};
+use crate::survey::Survey;
 
 /// Why a headless run failed, with the exit code it maps to.
 #[derive(Debug, thiserror::Error)]
@@ -105,12 +106,17 @@ fn execute(
     let progress = Progress::new(log.steps);
     let wall = Instant::now();
     let mut step = 0u64;
-    let (summary, sim_error) = run_observed(log, |sim, row: &Telemetry| {
+    let mut survey: Option<Survey> = None;
+    let (summary, sim_error) = run_observed(log, |sim, command, row: &Telemetry| {
         step += 1;
         progress.tick(step);
         csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
+        let survey = survey.get_or_insert_with(|| Survey::of(sim));
+        if command.capture {
+            survey.shutter(sim);
+        }
         match live.as_mut() {
-            Some(l) => l.after_step(sim, row, None),
+            Some(l) => l.after_step(sim, row, None, survey.progress(sim.time_s())),
             None => Ok(()),
         }
     })?;
@@ -130,7 +136,14 @@ fn execute(
     );
 
     let mut results = serde_json::to_value(&summary).unwrap_or_default();
+    let mission = survey.and_then(|s| s.results(summary.sim_time_s));
     if let Some(map) = results.as_object_mut() {
+        if let Some(m) = mission {
+            map.insert(
+                "mission".into(),
+                serde_json::to_value(&m).unwrap_or_default(),
+            );
+        }
         map.insert("source".into(), source.into());
         let outcome = if sim_error.is_some() {
             "non_finite"

@@ -155,6 +155,7 @@ impl Live {
         sim: &Sim,
         row: &Telemetry,
         lent: Option<&Renderer>,
+        survey: Option<(u32, usize, usize)>,
     ) -> Result<(), HeadlessError> {
         let renderer = lent
             .or(self.renderer.as_ref())
@@ -178,7 +179,7 @@ impl Live {
             return Ok(());
         }
         self.next_frame_s += 1.0 / self.options.fps;
-        self.stream.publish_telemetry(&snapshot(row));
+        self.stream.publish_telemetry(&snapshot(row, survey));
         let Some(renderer) = renderer else {
             return Ok(());
         };
@@ -201,8 +202,9 @@ impl Live {
     }
 }
 
-/// The viewer page's telemetry from a step's row.
-fn snapshot(row: &Telemetry) -> TelemetrySnapshot {
+/// The viewer page's telemetry from a step's row and the survey's
+/// (score, captured, total).
+fn snapshot(row: &Telemetry, survey: Option<(u32, usize, usize)>) -> TelemetrySnapshot {
     TelemetrySnapshot {
         time_s: row.t_s,
         heading_deg: row.heading_deg,
@@ -211,8 +213,8 @@ fn snapshot(row: &Telemetry) -> TelemetrySnapshot {
         speed_mps: (row.u_mps * row.u_mps + row.v_mps * row.v_mps + row.w_mps * row.w_mps).sqrt(),
         tether_state: (!row.tether_state.is_empty()).then(|| row.tether_state.replace('_', " ")),
         tether_deployed_m: row.tether_deployed_m,
-        score: None,
-        inspected: None,
-        inspection_points: None,
+        score: survey.map(|s| s.0 as f64),
+        inspected: survey.map(|s| s.1 as u32),
+        inspection_points: survey.map(|s| s.2 as u32),
     }
 }

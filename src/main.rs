@@ -9,6 +9,7 @@ mod headless;
 mod live;
 mod render_cmd;
 mod scene_view;
+mod survey;
 mod vessels_cmd;
 mod view_cmd;
 

@@ -27,6 +27,15 @@ pub enum CameraKind {
 /// The pilot camera's offset ahead of the vehicle origin, body x, m: just
 /// outside the frame's front face, where the lamps sit too.
 const FPV_AHEAD_M: f64 = 0.25;
+/// The pilot camera's vertical field of view, degrees.
+pub const FPV_FOV_Y_DEG: f32 = 60.0;
+
+/// The pilot camera of a vehicle state: eye position and forward (world).
+/// The renderer's FPV and the mission's captures both use this one.
+pub fn fpv_eye(state: &roview_sim::VehicleState) -> (Vec3, Vec3) {
+    let eye = state.position_m + state.world_from_body * DVec3::X * FPV_AHEAD_M;
+    (eye.as_vec3(), (state.world_from_body * DVec3::X).as_vec3())
+}
 
 /// Builds render scenes of one run's sim.
 pub struct SceneBuilder {
@@ -77,8 +86,7 @@ impl SceneBuilder {
     pub fn scene(&self, sim: &Sim, camera: CameraKind, view: View) -> RenderScene {
         let state = sim.vehicle_state();
         let p = state.position_m.as_vec3();
-        let forward = (state.world_from_body * DVec3::X).as_vec3();
-        let fpv = (state.position_m + state.world_from_body * DVec3::X * FPV_AHEAD_M).as_vec3();
+        let (fpv, forward) = fpv_eye(&state);
         let mut scene = RenderScene::open_water(self.visibility_m);
         scene.swell = sim.config().ocean.swell.clone();
         scene.time_s = sim.time_s();
@@ -104,7 +112,7 @@ impl SceneBuilder {
                 position: fpv,
                 forward,
                 up: Vec3::Y,
-                fov_y_deg: 60.0,
+                fov_y_deg: FPV_FOV_Y_DEG,
             },
             (CameraKind::Chase, _) => {
                 let eye = p - forward * 3.0 + Vec3::Y * 1.0;

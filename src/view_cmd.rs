@@ -87,7 +87,7 @@ impl App {
             let row = self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
             if let Some(live) = self.live.as_mut() {
                 let lent = self.renderer.as_ref().map(|r| &r.renderer);
-                live.after_step(&self.sim, &row, lent)?;
+                live.after_step(&self.sim, &row, lent, None)?;
             }
             self.step += 1;
             self.owed_s -= step_s;

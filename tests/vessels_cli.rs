@@ -129,3 +129,66 @@ fn a_scenario_with_a_vessel_starts_at_the_quay_and_hits_the_hull() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.toml:4:"));
 }
+
+#[test]
+fn holding_the_shutter_by_a_fitting_captures_it_and_results_say_so() {
+    // Start half the capture range off a tug's side-facing point, looking
+    // at it, and hold the shutter: the mission captures it, results.json
+    // reports it, and a second run gives the same file.
+    let vessel = roview_vessel::Vessel::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/vessels/harbour-tug.toml"),
+    )
+    .unwrap();
+    let (index, point) = vessel
+        .points
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.normal.y.abs() < 0.3 && p.position_m.y < -0.5)
+        .expect("a side-facing underwater point");
+    let range = point.capture_radius_m * roview_vessel::CAPTURE_RANGE_FACTOR;
+    let n = glam::Vec3::new(point.normal.x, 0.0, point.normal.z).normalize();
+    // The camera sits 0.25 m ahead of the vehicle origin.
+    let start = point.position_m + n * (0.5 * range + 0.25);
+    let look = -n;
+    let heading = look.x.atan2(-look.z).to_degrees().rem_euclid(360.0);
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("shot.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "duration_s = 1.0\nvessel = \"harbour-tug\"\n[start]\nposition_m = [{}, {}, {}]\nheading_deg = {heading}\n[[input]]\nt_s = 0.0\n[[input]]\nt_s = 0.5\ncapture = true\n",
+            start.x, start.y, start.z
+        ),
+    )
+    .unwrap();
+    let mut outputs = Vec::new();
+    for run in ["a", "b"] {
+        let out = dir.path().join(run);
+        let o = roview(&[
+            "headless",
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outputs.push(std::fs::read_to_string(out.join("results.json")).unwrap());
+    }
+    assert_eq!(outputs[0], outputs[1], "the same results, bit for bit");
+    let r: serde_json::Value = serde_json::from_str(&outputs[0]).unwrap();
+    let m = &r["mission"];
+    assert_eq!(m["total"], vessel.points.len());
+    let captures = m["captures"].as_array().unwrap();
+    assert!(
+        captures.iter().any(|c| c["point"] == index),
+        "{} not captured: {m}",
+        point.name
+    );
+    for c in captures {
+        let q = c["quality"].as_f64().unwrap();
+        assert!(
+            c["score"].as_u64().unwrap() == c["base"].as_u64().unwrap() + (50.0 * q).floor() as u64
+        );
+    }
+    assert!(m["score"].as_u64().unwrap() > 0 && m["grade"].is_string());
+}

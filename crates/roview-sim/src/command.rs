@@ -19,6 +19,11 @@ pub struct Command {
     /// What the reel does this step.
     #[serde(default, skip_serializing_if = "is_hold")]
     pub reel: Reel,
+    /// The camera's shutter held this step: the mission captures what is
+    /// in frame. The sim itself ignores it; it is logged with the rest so
+    /// a replay captures the same.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub capture: bool,
 }
 
 fn is_hold(reel: &Reel) -> bool {

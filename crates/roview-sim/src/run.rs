@@ -49,14 +49,14 @@ pub fn run<E>(
     log: &InputLog,
     mut on_step: impl FnMut(&Telemetry) -> Result<(), E>,
 ) -> Result<(RunSummary, Option<SimError>), E> {
-    run_observed(log, |_, row| on_step(row))
+    run_observed(log, |_, _, row| on_step(row))
 }
 
-/// As [`run`], handing `on_step` the sim after each step too (to render
-/// or stream it; the sim is only read).
+/// As [`run`], handing `on_step` the sim and the step's command too (to
+/// render, stream or score it; the sim is only read).
 pub fn run_observed<E>(
     log: &InputLog,
-    mut on_step: impl FnMut(&Sim, &Telemetry) -> Result<(), E>,
+    mut on_step: impl FnMut(&Sim, &Command, &Telemetry) -> Result<(), E>,
 ) -> Result<(RunSummary, Option<SimError>), E> {
     let mut summary = RunSummary {
         steps_planned: log.steps,
@@ -89,7 +89,7 @@ pub fn run_observed<E>(
                 return Ok((summary, Some(e)));
             }
         };
-        on_step(&sim, &row)?;
+        on_step(&sim, &command, &row)?;
         let p = [row.x_m, row.y_m, row.z_m];
         let d: f64 = p.iter().zip(&last).map(|(a, b)| (a - b) * (a - b)).sum();
         summary.distance_m += d.sqrt();

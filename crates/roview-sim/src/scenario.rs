@@ -73,6 +73,8 @@ pub struct InputPoint {
     pub thrust_n: Option<[f64; 6]>,
     /// The reel command held with it.
     pub reel: Reel,
+    /// The camera's shutter held with it (the mission captures).
+    pub capture: bool,
 }
 
 /// The umbilical as the scenario sets it.
@@ -227,6 +229,7 @@ struct RawInput {
     yaw: Option<Spanned<f64>>,
     thrust_n: Option<Spanned<[f64; 6]>>,
     reel: Option<Spanned<String>>,
+    capture: Option<bool>,
 }
 
 impl Scenario {
@@ -444,6 +447,7 @@ impl Scenario {
                 sticks,
                 thrust_n,
                 reel,
+                capture: entry.capture.unwrap_or(false),
             });
         }
 
@@ -579,6 +583,7 @@ impl Scenario {
                 sticks: input.sticks,
                 thrust_n: input.thrust_n,
                 reel: input.reel,
+                capture: input.capture,
             };
             match schedule.last_mut() {
                 Some(last) if last.0 == step => last.1 = command,
