@@ -10,7 +10,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use roview_sim::{InputLog, Scenario, SimError, Telemetry, run_observed};
 
 use crate::live::{Live, StreamOptions};
-use crate::survey::Survey;
+use crate::survey::{Gallery, Survey};
+use roview_render::Renderer;
 
 /// Why a headless run failed, with the exit code it maps to.
 #[derive(Debug, thiserror::Error)]
@@ -59,18 +60,24 @@ fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> HeadlessErro
     move |source| HeadlessError::Io { context, source }
 }
 
-/// `roview headless --scenario FILE --out DIR [--stream …]`.
+/// `roview headless --scenario FILE --out DIR [--render] [--stream …]`.
 pub fn run_scenario(
     scenario_path: &Path,
     out: &Path,
+    render: bool,
     stream: Option<StreamOptions>,
 ) -> Result<(), HeadlessError> {
     let scenario = Scenario::load(scenario_path)?;
     let log = InputLog::from_scenario(&scenario);
-    let live = stream
-        .map(|o| Live::start(o, &scenario, false))
+    // One renderer for the gallery and the stream's mirror camera.
+    let renderer = render
+        .then(|| Renderer::new_headless().map_err(|e| HeadlessError::Render(e.to_string())))
         .transpose()?;
-    execute(&log, &scenario_path.display().to_string(), out, live)
+    let live = stream
+        .map(|o| Live::start(o, &scenario, true))
+        .transpose()?;
+    let look = renderer.as_ref().map(|r| (r, &scenario));
+    execute(&log, &scenario_path.display().to_string(), out, live, look)
 }
 
 /// `roview replay --log FILE --out DIR`.
@@ -78,7 +85,7 @@ pub fn replay(log_path: &Path, out: &Path) -> Result<(), HeadlessError> {
     let name = log_path.display().to_string();
     let file = File::open(log_path).map_err(io(format!("cannot open {name}")))?;
     let log = InputLog::read(BufReader::new(file), &name)?;
-    execute(&log, &name, out, None)
+    execute(&log, &name, out, None, None)
 }
 
 fn execute(
@@ -86,7 +93,9 @@ fn execute(
     source: &str,
     out: &Path,
     mut live: Option<Live>,
+    look: Option<(&Renderer, &Scenario)>,
 ) -> Result<(), HeadlessError> {
+    let mut gallery = look.map(|(r, s)| Gallery::new(r, s, out.join("gallery")));
     std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
     let log_path = out.join("inputs.log");
     let file =
@@ -113,10 +122,16 @@ fn execute(
         csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
         let survey = survey.get_or_insert_with(|| Survey::of(sim));
         if command.capture {
-            survey.shutter(sim);
+            let new = survey.shutter(sim);
+            if let Some(g) = gallery.as_mut()
+                && !new.is_empty()
+            {
+                g.snapshot(sim, row, &new)?;
+            }
         }
+        let lent = look.map(|(r, _)| r);
         match live.as_mut() {
-            Some(l) => l.after_step(sim, row, None, survey.progress(sim.time_s())),
+            Some(l) => l.after_step(sim, row, lent, survey.progress(sim.time_s())),
             None => Ok(()),
         }
     })?;

@@ -28,7 +28,8 @@ pub struct StreamArgs {
     /// printed with the URL.
     #[arg(long, value_name = "ADDR")]
     pub stream_bind: Option<SocketAddr>,
-    /// Render the pilot's camera into the stream (else telemetry only).
+    /// Render: the gallery's snapshots of each capture (DIR/gallery/) and,
+    /// with a stream, the pilot's camera into it (else telemetry only).
     #[arg(long)]
     pub render: bool,
     /// Stream frame size.
@@ -57,11 +58,6 @@ impl StreamArgs {
                 )));
             }
             (Some(a), _) | (None, Some(a)) => a,
-            (None, None) if self.render => {
-                return Err(usage(
-                    "--render goes with --stream ADDR or --stream-bind ADDR".into(),
-                ));
-            }
             (None, None) => return Ok(None),
         };
         Ok(Some(StreamOptions {

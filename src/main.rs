@@ -145,7 +145,7 @@ fn main() -> ExitCode {
             (Ok(None), true) => Err(headless::HeadlessError::Usage(
                 "--realtime goes with --stream ADDR or --stream-bind ADDR".into(),
             )),
-            (Ok(options), _) => headless::run_scenario(&scenario, &out, options),
+            (Ok(options), _) => headless::run_scenario(&scenario, &out, stream.render, options),
             (Err(e), _) => Err(e),
         },
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),

@@ -2,10 +2,17 @@
 //! inspection points, fed the pilot camera whenever the shutter is held.
 //! It reads the sim and never writes to it.
 
-use roview_mission::{CameraView, Mission, MissionParams, MissionResults, Occluders};
-use roview_sim::Sim;
+use std::path::PathBuf;
 
-use crate::scene_view::{FPV_FOV_Y_DEG, fpv_eye};
+use roview_mission::{
+    CameraView, CaptureRecord, Mission, MissionParams, MissionResults, Occluders,
+};
+use roview_render::{Renderer, View};
+use roview_sim::Sim;
+use roview_sim::{Scenario, Telemetry};
+
+use crate::headless::HeadlessError;
+use crate::scene_view::{CameraKind, FPV_FOV_Y_DEG, SceneBuilder, fpv_eye};
 
 /// The capture camera's aspect: the stream's and the window's 16:9.
 const FPV_ASPECT: f32 = 16.0 / 9.0;
@@ -31,10 +38,11 @@ impl Survey {
         Self { mission }
     }
 
-    /// The shutter: captures what the pilot camera sees now.
-    pub fn shutter(&mut self, sim: &Sim) {
+    /// The shutter: captures what the pilot camera sees now; returns the
+    /// new captures.
+    pub fn shutter(&mut self, sim: &Sim) -> Vec<CaptureRecord> {
         let Some((mission, occluders)) = self.mission.as_mut() else {
-            return;
+            return Vec::new();
         };
         let (position, forward) = fpv_eye(&sim.vehicle_state());
         let camera = CameraView {
@@ -44,7 +52,8 @@ impl Survey {
             fov_y_deg: FPV_FOV_Y_DEG,
             aspect: FPV_ASPECT,
         };
-        for c in mission.capture(&camera, occluders, sim.time_s()) {
+        let new = mission.capture(&camera, occluders, sim.time_s());
+        for c in &new {
             tracing::info!(
                 "captured {} ({:?}): quality {:.2}, {} points",
                 c.name,
@@ -53,6 +62,7 @@ impl Survey {
                 c.score
             );
         }
+        new
     }
 
     /// (score, captured, total) so far, for the stream's telemetry.
@@ -66,5 +76,74 @@ impl Survey {
     /// The mission's summary for results.json.
     pub fn results(&self, time_s: f64) -> Option<MissionResults> {
         self.mission.as_ref().map(|(m, _)| m.results(time_s))
+    }
+}
+
+/// Size of the gallery's snapshots, px: the stream's default 960×540.
+const SNAPSHOT_SIZE: (u32, u32) = (960, 540);
+
+/// The results gallery: a HUD-free FPV snapshot per shutter press that
+/// captured something, with a JSON sidecar.
+pub struct Gallery<'a> {
+    renderer: &'a Renderer,
+    scenario: &'a Scenario,
+    builder: Option<SceneBuilder>,
+    dir: PathBuf,
+    count: usize,
+}
+
+impl<'a> Gallery<'a> {
+    /// A gallery written to `dir` (made on the first snapshot).
+    pub fn new(renderer: &'a Renderer, scenario: &'a Scenario, dir: PathBuf) -> Self {
+        Self {
+            renderer,
+            scenario,
+            builder: None,
+            dir,
+            count: 0,
+        }
+    }
+
+    /// Renders the pilot's view now and writes `NNN.png` and `NNN.json`
+    /// (the components captured, their quality, time, depth, heading,
+    /// visibility, LoF).
+    pub fn snapshot(
+        &mut self,
+        sim: &Sim,
+        row: &Telemetry,
+        captures: &[CaptureRecord],
+    ) -> Result<(), HeadlessError> {
+        let scenario = self.scenario;
+        let builder = self
+            .builder
+            .get_or_insert_with(|| SceneBuilder::new(sim, scenario));
+        let scene = builder.scene(sim, CameraKind::Fpv, View::Final);
+        let (w, h) = SNAPSHOT_SIZE;
+        let frame = self
+            .renderer
+            .render_display(&scene, w, h)
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        std::fs::create_dir_all(&self.dir).map_err(|source| HeadlessError::Io {
+            context: format!("cannot create {}", self.dir.display()),
+            source,
+        })?;
+        self.count += 1;
+        let stem = format!("{:03}", self.count);
+        crate::render_cmd::write_rgba_png(&self.dir.join(format!("{stem}.png")), &frame)?;
+        let sidecar = serde_json::json!({
+            "image": format!("{stem}.png"),
+            "components": captures.iter().map(|c| &c.name).collect::<Vec<_>>(),
+            "captures": captures,
+            "time_s": row.t_s,
+            "depth_m": row.depth_m,
+            "heading_deg": row.heading_deg,
+            "visibility_m": scenario.visibility_m,
+            "fouling_lof": scenario.fouling_lof,
+        });
+        let path = self.dir.join(format!("{stem}.json"));
+        std::fs::write(&path, format!("{sidecar:#}\n")).map_err(|source| HeadlessError::Io {
+            context: format!("cannot write {}", path.display()),
+            source,
+        })
     }
 }

@@ -162,19 +162,56 @@ fn holding_the_shutter_by_a_fitting_captures_it_and_results_say_so() {
     )
     .unwrap();
     let mut outputs = Vec::new();
-    for run in ["a", "b"] {
+    for (run, render) in [("a", false), ("b", true)] {
         let out = dir.path().join(run);
-        let o = roview(&[
+        let mut args = vec![
             "headless",
             "--scenario",
             scenario.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
-        ]);
+        ];
+        if render {
+            args.push("--render");
+        }
+        let o = roview(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         outputs.push(std::fs::read_to_string(out.join("results.json")).unwrap());
     }
-    assert_eq!(outputs[0], outputs[1], "the same results, bit for bit");
+    assert_eq!(
+        outputs[0], outputs[1],
+        "the same results, bit for bit, rendering or not"
+    );
+    // The rendered run kept a gallery: the snapshot and its sidecar.
+    let gallery = dir.path().join("b/gallery");
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(gallery.join("001.json")).unwrap()).unwrap();
+    assert!(
+        sidecar["components"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|c| c == point.name.as_str()),
+        "{sidecar}"
+    );
+    for key in [
+        "time_s",
+        "depth_m",
+        "heading_deg",
+        "visibility_m",
+        "fouling_lof",
+    ] {
+        assert!(sidecar[key].is_number(), "{key} in {sidecar}");
+    }
+    let png = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(gallery.join("001.png")).unwrap(),
+    ));
+    let info = png.read_info().unwrap();
+    assert_eq!((info.info().width, info.info().height), (960, 540));
+    assert!(
+        !dir.path().join("a/gallery").exists(),
+        "no gallery without --render"
+    );
     let r: serde_json::Value = serde_json::from_str(&outputs[0]).unwrap();
     let m = &r["mission"];
     assert_eq!(m["total"], vessel.points.len());

@@ -426,10 +426,7 @@ impl Renderer {
         let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("beam inputs"),
             layout: &self.beam_in_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&targets.range_view),
-            }],
+            entries: &[view_entry(0, &targets.range_view)],
         });
         fullscreen(
             encoder,
@@ -456,14 +453,8 @@ impl Renderer {
             label: Some("beam composite"),
             layout: &self.composite_layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&targets.beam_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.linear_sampler),
-                },
+                view_entry(1, &targets.beam_view),
+                sampler_entry(2, &self.linear_sampler),
             ],
         });
         fullscreen(
@@ -518,22 +509,13 @@ impl Renderer {
             label: Some("post"),
             layout: &self.post_layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&targets.radiance_view),
-                },
+                view_entry(0, &targets.radiance_view),
                 wgpu::BindGroupEntry {
                     binding: 1,
                     resource: pbuf.as_entire_binding(),
                 },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.linear_sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&targets.beam_view),
-                },
+                sampler_entry(2, &self.linear_sampler),
+                view_entry(3, &targets.beam_view),
             ],
         });
         fullscreen(
@@ -700,6 +682,20 @@ fn fullscreen(
         pass.set_bind_group(i as u32, *g, &[]);
     }
     pass.draw(0..3, 0..1);
+}
+
+fn view_entry(binding: u32, view: &wgpu::TextureView) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::TextureView(view),
+    }
+}
+
+fn sampler_entry(binding: u32, sampler: &wgpu::Sampler) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Sampler(sampler),
+    }
 }
 
 fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh]) {
