@@ -76,8 +76,13 @@ pub fn run_scenario(
     let live = stream
         .map(|o| Live::start(o, &scenario, true))
         .transpose()?;
-    let look = renderer.as_ref().map(|r| (r, &scenario));
-    execute(&log, &scenario_path.display().to_string(), out, live, look)
+    execute(
+        &log,
+        &scenario_path.display().to_string(),
+        out,
+        live,
+        (Some(&scenario), renderer.as_ref()),
+    )
 }
 
 /// `roview replay --log FILE --out DIR`.
@@ -85,7 +90,7 @@ pub fn replay(log_path: &Path, out: &Path) -> Result<(), HeadlessError> {
     let name = log_path.display().to_string();
     let file = File::open(log_path).map_err(io(format!("cannot open {name}")))?;
     let log = InputLog::read(BufReader::new(file), &name)?;
-    execute(&log, &name, out, None, None)
+    execute(&log, &name, out, None, (None, None))
 }
 
 fn execute(
@@ -93,9 +98,11 @@ fn execute(
     source: &str,
     out: &Path,
     mut live: Option<Live>,
-    look: Option<(&Renderer, &Scenario)>,
+    (scenario, renderer): (Option<&Scenario>, Option<&Renderer>),
 ) -> Result<(), HeadlessError> {
-    let mut gallery = look.map(|(r, s)| Gallery::new(r, s, out.join("gallery")));
+    let mut gallery = renderer
+        .zip(scenario)
+        .map(|(r, s)| Gallery::new(r, s, out.join("gallery")));
     std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
     let log_path = out.join("inputs.log");
     let file =
@@ -120,7 +127,7 @@ fn execute(
         step += 1;
         progress.tick(step);
         csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
-        let survey = survey.get_or_insert_with(|| Survey::of(sim));
+        let survey = survey.get_or_insert_with(|| Survey::of(sim, scenario));
         if command.capture {
             let new = survey.shutter(sim);
             if let Some(g) = gallery.as_mut()
@@ -129,9 +136,8 @@ fn execute(
                 g.snapshot(sim, row, &new)?;
             }
         }
-        let lent = look.map(|(r, _)| r);
         match live.as_mut() {
-            Some(l) => l.after_step(sim, row, lent, survey.progress(sim.time_s())),
+            Some(l) => l.after_step(sim, row, renderer, survey.progress(sim.time_s())),
             None => Ok(()),
         }
     })?;

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use roview_mission::{
-    CameraView, CaptureRecord, Mission, MissionParams, MissionResults, Occluders,
+    CameraView, CaptureConditions, CaptureRecord, Mission, MissionParams, MissionResults, Occluders,
 };
 use roview_render::{Renderer, View};
 use roview_sim::Sim;
@@ -20,11 +20,15 @@ const FPV_ASPECT: f32 = 16.0 / 9.0;
 /// The survey, when the run has a vessel to survey.
 pub struct Survey {
     mission: Option<(Mission, Occluders)>,
+    visibility_m: f32,
+    strict: bool,
+    lamps_on: bool,
 }
 
 impl Survey {
-    /// The survey of the sim's vessel (none without a harbour).
-    pub fn of(sim: &Sim) -> Self {
+    /// The survey of the sim's vessel (none without a harbour) in the
+    /// scenario's water, lamps and scoring.
+    pub fn of(sim: &Sim, look: Option<&Scenario>) -> Self {
         let mission = sim.harbour().map(|h| {
             (
                 Mission::new(
@@ -35,7 +39,12 @@ impl Survey {
                 Occluders::from_harbour(h),
             )
         });
-        Self { mission }
+        Self {
+            mission,
+            visibility_m: look.map_or(15.0, |s| s.visibility_m as f32),
+            strict: look.is_some_and(|s| s.mission.strict),
+            lamps_on: look.is_none_or(|s| s.render.lights),
+        }
     }
 
     /// The shutter: captures what the pilot camera sees now; returns the
@@ -44,7 +53,18 @@ impl Survey {
         let Some((mission, occluders)) = self.mission.as_mut() else {
             return Vec::new();
         };
-        let (position, forward) = fpv_eye(&sim.vehicle_state());
+        let state = sim.vehicle_state();
+        let (position, forward) = fpv_eye(&state);
+        let body_velocity = glam::DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
+        let conditions = CaptureConditions {
+            visibility_m: self.visibility_m,
+            velocity_mps: (state.world_from_body * body_velocity).as_vec3(),
+            yaw_rate_rad_s: state.nu[5] as f32,
+            lamps_on: self.lamps_on,
+            target_depth_m: roview_sim::frames::depth_from_world_y(position.y as f64) as f32,
+            image_height_px: SNAPSHOT_SIZE.1 as f32,
+            strict: self.strict,
+        };
         let camera = CameraView {
             position,
             forward,
@@ -52,7 +72,7 @@ impl Survey {
             fov_y_deg: FPV_FOV_Y_DEG,
             aspect: FPV_ASPECT,
         };
-        let new = mission.capture(&camera, occluders, sim.time_s());
+        let new = mission.capture(&camera, occluders, &conditions, sim.time_s());
         for c in &new {
             tracing::info!(
                 "captured {} ({:?}): quality {:.2}, {} points",

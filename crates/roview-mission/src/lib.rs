@@ -300,6 +300,92 @@ pub fn rating(captured: usize, total: usize, score: u32, score_max: u32) -> f64 
     0.6 * captured as f64 / total as f64 + 0.4 * score as f64 / score_max as f64
 }
 
+/// The conditions of one shutter press, for the image-quality report.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaptureConditions {
+    /// Horizontal visibility of the water, m (c = 4.6/V at green).
+    pub visibility_m: f32,
+    /// The camera's velocity through the world, m/s.
+    pub velocity_mps: Vec3,
+    /// The vehicle's yaw rate, rad/s.
+    pub yaw_rate_rad_s: f32,
+    /// Whether the lamp rig is on.
+    pub lamps_on: bool,
+    /// Depth of the target below the surface, m.
+    pub target_depth_m: f32,
+    /// Image height, px (the stream's and gallery's 540).
+    pub image_height_px: f32,
+    /// Apply the report to the score (`[mission] strict = true`).
+    pub strict: bool,
+}
+
+/// Exposure assumed for motion blur, s: 1/50, a typical inspection
+/// camera's shutter under water light.
+pub const EXPOSURE_S: f32 = 1.0 / 50.0;
+
+/// What a class surveyor would say of a capture's image (going past the
+/// paper's lenient rule, section 6.3): each term 0..1, and their product.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ImageQuality {
+    /// The target's contrast through the water at that range, e^(−c r),
+    /// c = 4.6 / V (Duntley: 1% residual contrast at the visibility).
+    pub contrast: f32,
+    /// 1 at contrast 0.5 or better (fine detail legible), 0 at 0.05 (a
+    /// shape only), linear between.
+    pub contrast_term: f32,
+    /// Motion blur during the exposure, px: (|v⊥| / r + |yaw rate|) ·
+    /// exposure · focal length in px.
+    pub motion_blur_px: f32,
+    /// 1 at 1 px of blur or less, 0 at 5 px, linear between.
+    pub blur_term: f32,
+    /// Light on the target, relative to the surface daylight: the lamp rig's
+    /// 11 units at 1 m with inverse-square falloff and attenuation out and
+    /// back (as the renderer's rig), plus daylight attenuated to the depth
+    /// (K_d ≈ c/3 for green in coastal water).
+    pub irradiance: f32,
+    /// 1 at 0.5 of surface daylight or more, falling linearly to 0 in the
+    /// dark.
+    pub lighting_term: f32,
+    /// contrast_term · blur_term · lighting_term.
+    pub score: f32,
+}
+
+/// The image-quality report of a capture at `distance_m` from `camera`.
+pub fn image_quality(
+    point: &InspectionPoint,
+    camera: &CameraView,
+    conditions: &CaptureConditions,
+) -> ImageQuality {
+    let to = point.position_m - camera.position;
+    let r = to.length().max(1e-3);
+    let c = 4.6 / conditions.visibility_m.max(1e-3);
+    let contrast = (-c * r).exp();
+    let contrast_term = ((contrast - 0.05) / (0.5 - 0.05)).clamp(0.0, 1.0);
+    let along = to / r;
+    let v = conditions.velocity_mps;
+    let v_perp = (v - along * v.dot(along)).length();
+    let focal_px = 0.5 * conditions.image_height_px / (0.5 * camera.fov_y_deg.to_radians()).tan();
+    let motion_blur_px = (v_perp / r + conditions.yaw_rate_rad_s.abs()) * EXPOSURE_S * focal_px;
+    let blur_term = (1.0 - (motion_blur_px - 1.0) / 4.0).clamp(0.0, 1.0);
+    let lamp = if conditions.lamps_on {
+        11.0 * (-2.0 * c * r).exp() / (r * r).max(0.04)
+    } else {
+        0.0
+    };
+    let daylight = (-(c / 3.0) * conditions.target_depth_m.max(0.0)).exp();
+    let irradiance = lamp + daylight;
+    let lighting_term = (irradiance / 0.5).clamp(0.0, 1.0);
+    ImageQuality {
+        contrast,
+        contrast_term,
+        motion_blur_px,
+        blur_term,
+        irradiance,
+        lighting_term,
+        score: contrast_term * blur_term * lighting_term,
+    }
+}
+
 /// One point captured.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CaptureRecord {
@@ -314,7 +400,11 @@ pub struct CaptureRecord {
     /// How it was framed.
     #[serde(flatten)]
     pub framing: Framing,
-    /// base + ⌊50 · quality⌋.
+    /// What a surveyor would say of the image.
+    pub image: ImageQuality,
+    /// Whether the image report was weighted into the score (strict).
+    pub strict: bool,
+    /// base + ⌊50 · quality⌋, or base + ⌊50 · quality · image.score⌋ strict.
     pub score: u32,
     /// When, s of mission time.
     pub time_s: f64,
@@ -374,6 +464,7 @@ impl Mission {
         &mut self,
         camera: &CameraView,
         occluders: &Occluders,
+        conditions: &CaptureConditions,
         time_s: f64,
     ) -> Vec<CaptureRecord> {
         if self.ended_s.is_some() {
@@ -385,13 +476,17 @@ impl Mission {
                 continue;
             }
             if let Ok(framing) = assess(p, camera, occluders, &self.params) {
+                let image = image_quality(p, camera, conditions);
+                let weight = if conditions.strict { image.score } else { 1.0 };
                 let record = CaptureRecord {
                     point: i,
                     name: p.name.clone(),
                     category: p.category,
                     base: p.base_points,
-                    score: capture_score(p.base_points, framing.quality),
+                    score: capture_score(p.base_points, framing.quality * weight),
                     framing,
+                    image,
+                    strict: conditions.strict,
                     time_s: time_s - self.started_s,
                 };
                 self.captured[i] = Some(record.clone());

@@ -7,8 +7,8 @@ use glam::Vec3;
 use parry3d::math::Pose;
 use parry3d::shape::SharedShape;
 use roview_mission::{
-    CameraView, Grade, Mission, MissionParams, Occluder, Occluders, Rejection, assess,
-    capture_score, quality, rating,
+    CameraView, CaptureConditions, Grade, Mission, MissionParams, Occluder, Occluders, Rejection,
+    assess, capture_score, image_quality, quality, rating,
 };
 use roview_vessel::{Category, Harbour, InspectionPoint, Vessel, VesselLibrary};
 
@@ -72,6 +72,19 @@ fn plate_world(rudder: bool) -> (Occluders, InspectionPoint) {
         part: Some(0),
     };
     (Occluders::new(shapes), anode)
+}
+
+/// Clear water, still, lamps on, lenient scoring.
+fn clear() -> CaptureConditions {
+    CaptureConditions {
+        visibility_m: 35.0,
+        velocity_mps: Vec3::ZERO,
+        yaw_rate_rad_s: 0.0,
+        lamps_on: true,
+        target_depth_m: 3.0,
+        image_height_px: 540.0,
+        strict: false,
+    }
 }
 
 fn looking_at(eye: Vec3, target: Vec3) -> CameraView {
@@ -204,7 +217,7 @@ fn every_shipped_point_is_captured_from_its_stand_off_and_the_mission_ends() {
             let range = p.capture_radius_m * params.capture_range_factor;
             let eye = p.position_m + p.normal * (0.5 * range);
             let camera = looking_at(eye, p.position_m);
-            let new = mission.capture(&camera, &world, i as f64);
+            let new = mission.capture(&camera, &world, &clear(), i as f64);
             assert!(
                 new.iter().any(|c| c.point == i)
                     || mission
@@ -233,8 +246,118 @@ fn every_shipped_point_is_captured_from_its_stand_off_and_the_mission_ends() {
                 points[0].position_m,
             ),
             &world,
+            &clear(),
             99.0,
         );
         assert!(again.is_empty());
+    }
+}
+
+#[test]
+fn the_image_report_follows_the_water_the_motion_and_the_light() {
+    let (_, anode) = plate_world(false);
+    let at = anode.position_m;
+    let camera = looking_at(at + Vec3::Z * 2.0, at);
+    let still = clear();
+    // 2 m in 35 m water: e^(−4.6 · 2 / 35) = 0.769.
+    let q = image_quality(&anode, &camera, &still);
+    assert!((q.contrast - (-4.6f32 * 2.0 / 35.0).exp()).abs() < 1e-5);
+    assert_eq!(q.contrast_term, 1.0);
+    assert_eq!(q.motion_blur_px, 0.0);
+    assert_eq!(q.score, q.contrast_term * q.blur_term * q.lighting_term);
+    // In 5 m water the same range keeps e^(−1.84) = 0.159 of the contrast:
+    // (0.159 − 0.05) / 0.45 = 0.24 of the term.
+    let murky = CaptureConditions {
+        visibility_m: 5.0,
+        ..still
+    };
+    let q5 = image_quality(&anode, &camera, &murky);
+    assert!((q5.contrast_term - ((-1.84f32).exp() - 0.05) / 0.45).abs() < 1e-4);
+    // Closer in the murk restores it: at 0.5 m, e^(−0.46) = 0.63.
+    let near = looking_at(at + Vec3::Z * 0.5, at);
+    assert_eq!(image_quality(&anode, &near, &murky).contrast_term, 1.0);
+    // Sliding sideways at 0.5 m/s, 2 m off: 0.25 rad/s × 1/50 s × 467.7 px
+    // (540 px over a 60° field) = 2.34 px of blur.
+    let sliding = CaptureConditions {
+        velocity_mps: Vec3::X * 0.5,
+        ..still
+    };
+    let qs = image_quality(&anode, &camera, &sliding);
+    let focal = 270.0 / 30f32.to_radians().tan();
+    assert!((qs.motion_blur_px - 0.25 * focal / 50.0).abs() < 1e-3);
+    assert!((qs.blur_term - (1.0 - (qs.motion_blur_px - 1.0) / 4.0)).abs() < 1e-5);
+    // Moving straight at the target blurs nothing; yawing does.
+    let closing = CaptureConditions {
+        velocity_mps: -Vec3::Z * 0.5,
+        ..still
+    };
+    assert!(image_quality(&anode, &camera, &closing).motion_blur_px < 1e-4);
+    let turning = CaptureConditions {
+        yaw_rate_rad_s: 0.3,
+        ..still
+    };
+    assert!(image_quality(&anode, &camera, &turning).blur_term < 1.0);
+    // Lamps off, 12 m down in murk: little light reaches it.
+    let dark = CaptureConditions {
+        lamps_on: false,
+        target_depth_m: 12.0,
+        visibility_m: 5.0,
+        ..still
+    };
+    assert!(image_quality(&anode, &camera, &dark).lighting_term < 0.1);
+}
+
+#[test]
+fn strict_scoring_weights_the_image_report_in() {
+    let (world, anode) = plate_world(false);
+    let camera = looking_at(anode.position_m + Vec3::Z * 2.0, anode.position_m);
+    let murky = CaptureConditions {
+        visibility_m: 5.0,
+        ..clear()
+    };
+    let lenient = Mission::new(vec![anode.clone()], MissionParams::default(), 0.0)
+        .capture_once(&camera, &world, &murky);
+    let strict = Mission::new(vec![anode.clone()], MissionParams::default(), 0.0).capture_once(
+        &camera,
+        &world,
+        &CaptureConditions {
+            strict: true,
+            ..murky
+        },
+    );
+    assert_eq!(
+        lenient.score,
+        capture_score(100, lenient.framing.quality),
+        "lenient ignores the image"
+    );
+    assert_eq!(
+        strict.score,
+        capture_score(100, strict.framing.quality * strict.image.score)
+    );
+    assert!(
+        strict.score < lenient.score,
+        "murk at 2 m costs points when strict"
+    );
+}
+
+trait CaptureOnce {
+    fn capture_once(
+        self,
+        camera: &CameraView,
+        world: &Occluders,
+        conditions: &CaptureConditions,
+    ) -> roview_mission::CaptureRecord;
+}
+
+impl CaptureOnce for Mission {
+    fn capture_once(
+        mut self,
+        camera: &CameraView,
+        world: &Occluders,
+        conditions: &CaptureConditions,
+    ) -> roview_mission::CaptureRecord {
+        self.capture(camera, world, conditions, 1.0)
+            .pop()
+            .expect("a capture")
     }
 }

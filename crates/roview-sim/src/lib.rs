@@ -36,7 +36,7 @@ pub use obstacle::ObstacleSpec;
 pub use roview_ocean::frames;
 pub use roview_tether::{Reel, Tether, TetherParameters, TetherState};
 pub use run::{CommandCursor, RunSummary, run, run_observed, simulate};
-pub use scenario::{RenderSettings, Scenario, ScenarioError};
+pub use scenario::{MissionSettings, RenderSettings, Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
 pub use sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 pub use sim_error::SimError;

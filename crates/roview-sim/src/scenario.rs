@@ -119,6 +119,17 @@ pub struct Scenario {
     pub fouling_lof: u8,
     /// Rendering choices.
     pub render: RenderSettings,
+    /// The photo-survey's rules.
+    pub mission: MissionSettings,
+}
+
+/// `[mission]`: how the photo-survey scores.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MissionSettings {
+    /// Weight each capture's image-quality report (contrast through the
+    /// water, motion blur, light on the target) into its score (default
+    /// false: the paper's lenient rule).
+    pub strict: bool,
 }
 
 /// `[render]`: what the renderer draws.
@@ -153,10 +164,17 @@ struct RawScenario {
     visibility_m: Option<Spanned<f64>>,
     fouling_lof: Option<Spanned<i64>>,
     render: Option<RawRender>,
+    mission: Option<RawMission>,
     #[serde(default)]
     input: Vec<RawInput>,
     #[serde(default)]
     obstacle: Vec<RawObstacle>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMission {
+    strict: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -564,6 +582,9 @@ impl Scenario {
                     }
                     Some(q) => return Err(src.error(q, "quality must be low, medium or high")),
                 },
+            },
+            mission: MissionSettings {
+                strict: raw.mission.as_ref().and_then(|m| m.strict).unwrap_or(false),
             },
         })
     }
