@@ -20,6 +20,7 @@ use winit::window::{Window, WindowId};
 use crate::headless::HeadlessError;
 use crate::live::{Live, StreamOptions};
 use crate::scene_view::{CameraKind, SceneBuilder};
+use crate::survey::Survey;
 
 /// What the user asked for.
 pub struct ViewArgs {
@@ -62,6 +63,7 @@ struct App {
     presented: u64,
     lights: bool,
     live: Option<Live>,
+    survey: Survey,
     error: Option<HeadlessError>,
 }
 
@@ -85,9 +87,13 @@ impl App {
                 self.next_change += 1;
             }
             let row = self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
+            if self.command.capture {
+                self.survey.shutter(&self.sim);
+            }
             if let Some(live) = self.live.as_mut() {
                 let lent = self.renderer.as_ref().map(|r| &r.renderer);
-                live.after_step(&self.sim, &row, lent, None)?;
+                let progress = self.survey.progress(self.sim.time_s());
+                live.after_step(&self.sim, &row, lent, progress)?;
             }
             self.step += 1;
             self.owed_s -= step_s;
@@ -214,6 +220,7 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
     let log = InputLog::from_scenario(&scenario);
     let sim = Sim::new(log.config.clone()).map_err(HeadlessError::Sim)?;
     let builder = SceneBuilder::new(&sim, &scenario);
+    let survey = Survey::of(&sim, Some(&scenario));
     let live = args
         .stream
         .clone()
@@ -238,6 +245,7 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
         presented: 0,
         lights: scenario.render.lights,
         live,
+        survey,
         error: None,
     };
     event_loop
@@ -245,6 +253,12 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
         .map_err(|e| HeadlessError::Render(format!("the window loop failed: {e}")))?;
     if let Some(e) = app.error {
         return Err(e);
+    }
+    if let Some(r) = app.survey.results(app.sim.time_s()) {
+        println!(
+            "survey: {} of {} captured, {} points, grade {:?}",
+            r.captured, r.total, r.score, r.grade
+        );
     }
     let elapsed = app.started.map_or(Duration::ZERO, |t| t.elapsed());
     let fps = app.presented as f64 / elapsed.as_secs_f64().max(1e-9);
