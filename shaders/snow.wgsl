@@ -15,6 +15,8 @@ struct Snow {
 struct SnowOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
+    // Position in the speck's own plane, in radii (the disc is r ≤ 1).
+    @location(1) local: vec2<f32>,
 };
 
 fn hash1(n: f32) -> f32 {
@@ -32,18 +34,19 @@ fn vs_snow(@builtin(vertex_index) corner: u32, @builtin(instance_index) speck: u
     let rel = box_pos - frame.camera.xyz;
     let wrapped = rel - 2.0 * half * floor((rel + half) / (2.0 * half));
     let centre = frame.camera.xyz + wrapped;
-    // A camera-facing triangle round the speck: at a few millimetres the
-    // specks are a pixel or two wide, where a triangle reads as a quad at
-    // half the vertices (software rasterisers pay per vertex).
+    // A camera-facing triangle round the speck's disc (the equilateral one
+    // whose inscribed circle it is), half the vertices of a quad (software
+    // rasterisers pay per vertex); the fragment keeps the disc only.
     let view_dir = normalize(frame.camera.xyz - centre);
     let right = normalize(cross(vec3<f32>(0.0, 1.0, 0.0), view_dir) + vec3<f32>(1e-4, 0.0, 0.0));
     let up = cross(view_dir, right);
-    let corners = array<vec2<f32>, 3>(vec2<f32>(-1.7, -1.0), vec2<f32>(1.7, -1.0), vec2<f32>(0.0, 2.0));
+    let corners = array<vec2<f32>, 3>(vec2<f32>(-1.7320508, -1.0), vec2<f32>(1.7320508, -1.0), vec2<f32>(0.0, 2.0));
     let c = corners[corner];
     let r = snow.size.x * (0.5 + seed.x);
     let world = centre + (right * c.x + up * c.y) * r;
     var out: SnowOut;
     out.world = world;
+    out.local = c;
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     return out;
 }
@@ -51,6 +54,11 @@ fn vs_snow(@builtin(vertex_index) corner: u32, @builtin(instance_index) speck: u
 @fragment
 fn fs_snow(v: SnowOut) -> FragmentOut {
     var out: FragmentOut;
+    // Round specks: a speck near the lens spans many pixels, where the
+    // triangle would show.
+    if (dot(v.local, v.local) > 1.0) {
+        discard;
+    }
     let sea = frame.attenuation.w;
     let range = length(frame.camera.xyz - v.world);
     out.range = vec4<f32>(range, 0.0, 0.0, 1.0);
