@@ -2,8 +2,11 @@
 //! (camera, meshes, water, lamp, fouling) and never touches rapier or the
 //! sim. Runs headless on a CPU adapter (lavapipe) as well as on a GPU.
 //!
-//! May depend on wgpu, glam, roview-ocean (the water's optics and the
-//! shared height field) and roview-vessel (mesh data). Its WGSL lives in the workspace's `shaders/`.
+//! May depend on wgpu (with pollster to wait on it, bytemuck for uniforms,
+//! half for reading half-float radiance), glam, roview-ocean (the water's
+//! optics and the shared height field) and roview-vessel (mesh data). It
+//! knows no windowing crate: a window hands it a `wgpu::SurfaceTarget`.
+//! Its WGSL lives in the workspace's `shaders/`.
 //!
 //! Passes in a fixed order (see `passes`): side-lamp shadow maps, a depth
 //! prepass, the scene (meshes through the water medium, the sea surface,

@@ -101,15 +101,16 @@ pub enum Quality {
     /// No in-water beams, 256² shadow maps without filtering, the scene
     /// drawn at half the output's width and height.
     Low,
-    /// Beams in 8 steps, 512² shadow maps, 3×3 PCF, the scene at 3/4 of
-    /// the output's width and height.
+    /// Beams in 8 steps, 512² shadow maps, a 3×3 PCF tent (four bilinear
+    /// comparison taps), the scene at 3/4 of the output's width and height.
     Medium,
-    /// Beams in 16 steps, 1024² shadow maps, 5×5 PCF, full resolution.
+    /// Beams in 16 steps, 1024² shadow maps, a 5×5 PCF tent (nine bilinear
+    /// taps), full resolution.
     High,
 }
 
 impl Quality {
-    /// (beam steps, shadow map size, PCF radius in texels).
+    /// (beam steps, shadow map size, PCF radius: 0 one tap, 1 four, 2 nine).
     pub fn settings(self) -> (u32, u32, u32) {
         match self {
             Self::Low => (0, 256, 0),
