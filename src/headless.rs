@@ -7,7 +7,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use roview_sim::{InputLog, Scenario, SimError, Telemetry, run_observed};
+use std::cell::RefCell;
+
+use roview_sim::{Command, InputLog, Scenario, Sim, SimError, Telemetry, run_driven, run_observed};
 
 use crate::live::{Live, StreamOptions};
 use crate::survey::{Gallery, Survey};
@@ -122,11 +124,14 @@ fn execute(
     let progress = Progress::new(log.steps);
     let wall = Instant::now();
     let mut step = 0u64;
-    let mut survey: Option<Survey> = None;
-    let (summary, sim_error) = run_observed(log, |sim, command, row: &Telemetry| {
+    // The survey is read by the autopilot before each step and fed the
+    // shutter after it.
+    let survey: RefCell<Option<Survey>> = RefCell::new(None);
+    let on_step = |sim: &Sim, command: &Command, row: &Telemetry| {
         step += 1;
         progress.tick(step);
         csv.serialize(row).map_err(|e| csv_error(&csv_path, e))?;
+        let mut survey = survey.borrow_mut();
         let survey = survey.get_or_insert_with(|| Survey::of(sim, scenario));
         if command.capture {
             let new = survey.shutter(sim);
@@ -140,7 +145,27 @@ fn execute(
             Some(l) => l.after_step(sim, row, renderer, survey.progress(sim.time_s())),
             None => Ok(()),
         }
-    })?;
+    };
+    let autopilot = scenario.is_some_and(|s| s.mission.autopilot);
+    let (summary, sim_error) = if autopilot {
+        let drive = |sim: &Sim| {
+            survey
+                .borrow_mut()
+                .get_or_insert_with(|| Survey::of(sim, scenario))
+                .drive(sim)
+        };
+        let (summary, error, flown) = run_driven(&log.config, log.steps, drive, on_step)?;
+        // The log of what the autopilot did replays the dive exactly.
+        let file =
+            File::create(&log_path).map_err(io(format!("cannot write {}", log_path.display())))?;
+        flown
+            .write(BufWriter::new(file))
+            .map_err(io(format!("cannot write {}", log_path.display())))?;
+        (summary, error)
+    } else {
+        run_observed(log, on_step)?
+    };
+    let survey = survey.into_inner();
     if let Some(l) = &live {
         tracing::info!("stream closing with {} viewers connected", l.viewers());
     }
@@ -157,12 +182,19 @@ fn execute(
     );
 
     let mut results = serde_json::to_value(&summary).unwrap_or_default();
-    let mission = survey.and_then(|s| s.results(summary.sim_time_s));
+    let mission = survey.as_ref().and_then(|s| s.results(summary.sim_time_s));
+    let report = survey.as_ref().and_then(Survey::autopilot_report);
     if let Some(map) = results.as_object_mut() {
         if let Some(m) = mission {
             map.insert(
                 "mission".into(),
                 serde_json::to_value(&m).unwrap_or_default(),
+            );
+        }
+        if let Some(r) = report {
+            map.insert(
+                "autopilot".into(),
+                serde_json::to_value(&r).unwrap_or_default(),
             );
         }
         map.insert("source".into(), source.into());

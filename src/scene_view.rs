@@ -26,15 +26,19 @@ pub enum CameraKind {
 
 /// The pilot camera's offset ahead of the vehicle origin, body x, m: just
 /// outside the frame's front face, where the lamps sit too.
-const FPV_AHEAD_M: f64 = 0.25;
+pub const FPV_AHEAD_M: f64 = 0.25;
 /// The pilot camera's vertical field of view, degrees.
 pub const FPV_FOV_Y_DEG: f32 = 60.0;
 
-/// The pilot camera of a vehicle state: eye position and forward (world).
-/// The renderer's FPV and the mission's captures both use this one.
+/// The pilot camera of a vehicle state: eye position and viewing
+/// direction (world), the camera tilted on its mount. The renderer's FPV
+/// and the mission's captures both use this one.
 pub fn fpv_eye(state: &roview_sim::VehicleState) -> (Vec3, Vec3) {
     let eye = state.position_m + state.world_from_body * DVec3::X * FPV_AHEAD_M;
-    (eye.as_vec3(), (state.world_from_body * DVec3::X).as_vec3())
+    // Fossen body axes: x forward, z down, so a tilt up leans toward −z.
+    let t = state.camera_tilt_rad;
+    let look_body = DVec3::new(t.cos(), 0.0, -t.sin());
+    (eye.as_vec3(), (state.world_from_body * look_body).as_vec3())
 }
 
 /// Builds render scenes of one run's sim.

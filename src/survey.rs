@@ -4,15 +4,18 @@
 
 use std::path::PathBuf;
 
+use glam::{DVec3, Vec3};
 use roview_mission::{
-    CameraView, CaptureConditions, CaptureRecord, Mission, MissionParams, MissionResults, Occluders,
+    Autopilot, AutopilotObservation, AutopilotParameters, CameraView, CaptureConditions,
+    CaptureRecord, Mission, MissionParams, MissionResults, Occluders, PointOutcome, StandOff,
+    SurveyWater,
 };
 use roview_render::{Renderer, View};
-use roview_sim::Sim;
-use roview_sim::{Scenario, Telemetry};
+use roview_sim::{CameraMountParameters, Command, Scenario, Sim, Telemetry};
+use serde::Serialize;
 
 use crate::headless::HeadlessError;
-use crate::scene_view::{CameraKind, FPV_FOV_Y_DEG, SceneBuilder, fpv_eye};
+use crate::scene_view::{CameraKind, FPV_AHEAD_M, FPV_FOV_Y_DEG, SceneBuilder, fpv_eye};
 
 /// The capture camera's aspect: the stream's and the window's 16:9.
 const FPV_ASPECT: f32 = 16.0 / 9.0;
@@ -20,9 +23,23 @@ const FPV_ASPECT: f32 = 16.0 / 9.0;
 /// The survey, when the run has a vessel to survey.
 pub struct Survey {
     mission: Option<(Mission, Occluders)>,
+    autopilot: Option<Autopilot>,
     visibility_m: f32,
     strict: bool,
     lamps_on: bool,
+}
+
+/// What results.json says of an autopilot's dive.
+#[derive(Serialize)]
+pub struct AutopilotReport {
+    /// The planned stand-off of each point that has one.
+    pub stand_offs: Vec<StandOff>,
+    /// Mean eye-to-point distance of the plan, m.
+    pub mean_stand_off_m: f32,
+    /// Points in visiting order.
+    pub order: Vec<usize>,
+    /// How each point went.
+    pub outcomes: Vec<PointOutcome>,
 }
 
 impl Survey {
@@ -39,12 +56,101 @@ impl Survey {
                 Occluders::from_harbour(h),
             )
         });
+        let visibility_m = look.map_or(15.0, |s| s.visibility_m as f32);
+        let strict = look.is_some_and(|s| s.mission.strict);
+        let autopilot = match (sim.harbour(), &mission) {
+            (Some(h), Some((m, occluders))) if look.is_some_and(|s| s.mission.autopilot) => {
+                let envelope = sim.config().pilot.envelope.map(|x| x as f32);
+                let parameters = AutopilotParameters {
+                    eye_ahead_m: FPV_AHEAD_M as f32,
+                    fov_y_deg: FPV_FOV_Y_DEG,
+                    aspect: FPV_ASPECT,
+                    tilt_limit_rad: CameraMountParameters::default().tilt_limit_rad as f32,
+                    envelope,
+                    // The frame's half-diagonal and 5 cm: room to turn.
+                    body_clearance_m: (0.5 * sim.config().vehicle.size_m.norm() + 0.05) as f32,
+                    ..AutopilotParameters::default()
+                };
+                let water = SurveyWater {
+                    visibility_m,
+                    strict,
+                };
+                let start = sim.vehicle_state().position_m.as_vec3();
+                let pilot = Autopilot::plan(h, occluders, m.params(), water, parameters, start);
+                tracing::info!(
+                    "autopilot: stand-offs for {} of {} points",
+                    pilot.stand_offs().len(),
+                    m.points().len()
+                );
+                Some(pilot)
+            }
+            _ => None,
+        };
         Self {
             mission,
-            visibility_m: look.map_or(15.0, |s| s.visibility_m as f32),
-            strict: look.is_some_and(|s| s.mission.strict),
+            autopilot,
+            visibility_m,
+            strict,
             lamps_on: look.is_none_or(|s| s.render.lights),
         }
+    }
+
+    /// The autopilot's command for the next step (`None` once it has
+    /// handled every point: the dive ends).
+    pub fn drive(&mut self, sim: &Sim) -> Option<Command> {
+        let (mission, occluders) = self.mission.as_ref()?;
+        let pilot = self.autopilot.as_mut()?;
+        if pilot.is_done() || mission.is_over() {
+            return None;
+        }
+        let state = sim.vehicle_state();
+        let velocity = state.world_from_body * DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
+        let observation = AutopilotObservation {
+            time_s: sim.time_s(),
+            origin_m: state.position_m.as_vec3(),
+            forward: (state.world_from_body * DVec3::X).as_vec3(),
+            velocity_mps: velocity.as_vec3(),
+            yaw_rate_rad_s: state.nu[5] as f32,
+            camera_tilt_rad: state.camera_tilt_rad as f32,
+            camera: pilot_camera(&state),
+        };
+        let command = pilot.step(&observation, mission, occluders, sim.dt_s());
+        if sim.step_index().is_multiple_of(1200) {
+            tracing::debug!(
+                "t {:.0} s at {:.1?}: {}",
+                sim.time_s(),
+                observation.origin_m,
+                pilot.describe()
+            );
+        }
+        Some(Command {
+            sticks: command.sticks,
+            capture: command.capture,
+            camera_tilt_rad: f64::from(command.camera_tilt_rad),
+            ..Command::default()
+        })
+    }
+
+    /// The autopilot's plan and how it went, when one flew.
+    pub fn autopilot_report(&self) -> Option<AutopilotReport> {
+        let pilot = self.autopilot.as_ref()?;
+        let mission = self.mission.as_ref().map(|(m, _)| m);
+        let stand_offs = pilot.stand_offs();
+        let mean_stand_off_m =
+            stand_offs.iter().map(|s| s.distance_m).sum::<f32>() / stand_offs.len().max(1) as f32;
+        Some(AutopilotReport {
+            mean_stand_off_m,
+            stand_offs,
+            order: pilot.order().to_vec(),
+            // The dive ends on the last capture, before the autopilot's
+            // next step would note it.
+            outcomes: (pilot.outcomes().iter().enumerate())
+                .map(|(i, o)| match mission {
+                    Some(m) if m.is_captured(i) => PointOutcome::Captured,
+                    _ => *o,
+                })
+                .collect(),
+        })
     }
 
     /// The shutter: captures what the pilot camera sees now; returns the
@@ -54,7 +160,8 @@ impl Survey {
             return Vec::new();
         };
         let state = sim.vehicle_state();
-        let (position, forward) = fpv_eye(&state);
+        let camera = pilot_camera(&state);
+        let position = camera.position;
         let body_velocity = glam::DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
         let conditions = CaptureConditions {
             visibility_m: self.visibility_m,
@@ -64,13 +171,6 @@ impl Survey {
             target_depth_m: roview_sim::frames::depth_from_world_y(position.y as f64) as f32,
             image_height_px: SNAPSHOT_SIZE.1 as f32,
             strict: self.strict,
-        };
-        let camera = CameraView {
-            position,
-            forward,
-            up: glam::Vec3::Y,
-            fov_y_deg: FPV_FOV_Y_DEG,
-            aspect: FPV_ASPECT,
         };
         let new = mission.capture(&camera, occluders, &conditions, sim.time_s());
         for c in &new {
@@ -96,6 +196,18 @@ impl Survey {
     /// The mission's summary for results.json.
     pub fn results(&self, time_s: f64) -> Option<MissionResults> {
         self.mission.as_ref().map(|(m, _)| m.results(time_s))
+    }
+}
+
+/// The pilot camera as the mission sees it.
+fn pilot_camera(state: &roview_sim::VehicleState) -> CameraView {
+    let (position, forward) = fpv_eye(state);
+    CameraView {
+        position,
+        forward,
+        up: Vec3::Y,
+        fov_y_deg: FPV_FOV_Y_DEG,
+        aspect: FPV_ASPECT,
     }
 }
 

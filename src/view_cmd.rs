@@ -64,6 +64,7 @@ struct App {
     lights: bool,
     live: Option<Live>,
     survey: Survey,
+    autopilot: bool,
     error: Option<HeadlessError>,
 }
 
@@ -85,6 +86,14 @@ impl App {
             {
                 self.command = *c;
                 self.next_change += 1;
+            }
+            // An autopilot scenario is flown live: the survey decides each
+            // step's command (its dive ends when every point is handled).
+            if self.autopilot {
+                match self.survey.drive(&self.sim) {
+                    Some(c) => self.command = c,
+                    None => break,
+                }
             }
             let row = self.sim.step(&self.command).map_err(HeadlessError::Sim)?;
             if self.command.capture {
@@ -246,6 +255,7 @@ pub fn run(args: ViewArgs) -> Result<(), HeadlessError> {
         lights: scenario.render.lights,
         live,
         survey,
+        autopilot: scenario.mission.autopilot,
         error: None,
     };
     event_loop

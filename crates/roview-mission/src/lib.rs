@@ -2,9 +2,11 @@
 //! photograph captures, what each capture scores, and the dive's grade.
 //!
 //! It reads the world (the vessel's inspection points, the harbour's
-//! colliders) and the camera, and never writes back into physics. May
-//! depend on glam, parry3d (occlusion rays), roview-vessel (points and
-//! colliders) and serde.
+//! colliders) and the camera, and never writes back into physics: the
+//! survey [`autopilot`] reads the same and answers with stick commands, an
+//! input like a pilot's. May depend on glam, parry3d (occlusion rays and
+//! clearances), roview-vessel (points and colliders), roview-marine (the
+//! sticks) and serde.
 //!
 //! The capture rules, each a documented parameter of [`MissionParams`]:
 //! a point is capturable when (i) the camera is within its capture range
@@ -16,6 +18,14 @@
 //! [`MissionParams::plate_allowance_m`] of the point (the plate it sits on).
 //! The vehicle has no collider here, so it never occludes. A rudder in front
 //! of an anode does, and so does the hull's far side.
+
+pub mod autopilot;
+pub mod nav_grid;
+
+pub use autopilot::{
+    Autopilot, AutopilotCommand, AutopilotObservation, AutopilotParameters, PointOutcome, StandOff,
+    SurveyWater,
+};
 
 use glam::Vec3;
 use parry3d::query::Ray;
@@ -106,12 +116,37 @@ pub enum Occluder {
 /// The world's colliders as the capture rule sees them.
 pub struct Occluders {
     shapes: Vec<(Occluder, parry3d::math::Pose, SharedShape)>,
+    /// World bounds of each shape, for cheap rejection in [`Self::clearance_m`].
+    bounds: Vec<(Vec3, Vec3)>,
 }
 
 impl Occluders {
     /// Colliders given directly (tests, other worlds).
     pub fn new(shapes: Vec<(Occluder, parry3d::math::Pose, SharedShape)>) -> Self {
-        Self { shapes }
+        let bounds = shapes
+            .iter()
+            .map(|(_, pose, shape)| {
+                let aabb = shape.compute_aabb(pose);
+                (aabb.mins, aabb.maxs)
+            })
+            .collect();
+        Self { shapes, bounds }
+    }
+
+    /// Distance from `p` to the nearest collider, m: 0 inside one (the
+    /// hull and seabed are oriented meshes, so their inside is known).
+    /// Shapes farther than `beyond_m` are skipped: the answer is then
+    /// `beyond_m` or more.
+    pub fn clearance_m(&self, p: Vec3, beyond_m: f32) -> f32 {
+        let mut nearest = f32::INFINITY;
+        for ((_, pose, shape), (lo, hi)) in self.shapes.iter().zip(&self.bounds) {
+            let outside = (*lo - p).max(p - *hi).max(Vec3::ZERO).length();
+            if outside >= beyond_m.min(nearest) {
+                continue;
+            }
+            nearest = nearest.min(shape.distance_to_point(pose, p, true));
+        }
+        nearest
     }
 
     /// The harbour's colliders: its structures, the hull and the vessel's
@@ -133,7 +168,7 @@ impl Occluders {
                 (who, *pose, shape.clone())
             })
             .collect();
-        Self { shapes }
+        Self::new(shapes)
     }
 
     /// The first collider between `from` and `point` that occludes it, by
@@ -455,6 +490,16 @@ impl Mission {
     /// The points.
     pub fn points(&self) -> &[InspectionPoint] {
         &self.points
+    }
+
+    /// The capture rules in force.
+    pub fn params(&self) -> &MissionParams {
+        &self.params
+    }
+
+    /// Whether point `i` is captured.
+    pub fn is_captured(&self, i: usize) -> bool {
+        self.captured.get(i).is_some_and(Option::is_some)
     }
 
     /// The shutter: every point not yet captured that the camera captures

@@ -24,6 +24,14 @@ pub struct Command {
     /// a replay captures the same.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub capture: bool,
+    /// Where the camera's tilt mount should point, rad, + up (0 level);
+    /// the mount slews there at its own rate and stops at its travel.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub camera_tilt_rad: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn is_hold(reel: &Reel) -> bool {

@@ -19,6 +19,7 @@
 //! assert!(sim.vehicle_state().nu[0] > 0.5);
 //! ```
 
+pub mod camera_mount;
 pub mod command;
 pub mod input_log;
 pub mod obstacle;
@@ -29,13 +30,14 @@ pub mod sim_config;
 pub mod sim_error;
 pub mod telemetry;
 
+pub use camera_mount::{CameraMount, CameraMountParameters};
 pub use command::Command;
 pub use input_log::{InputLog, InputLogError};
 pub use obstacle::ObstacleSpec;
 /// The frame conventions, re-exported from the ocean crate where they live.
 pub use roview_ocean::frames;
 pub use roview_tether::{Reel, Tether, TetherParameters, TetherState};
-pub use run::{CommandCursor, RunSummary, run, run_observed, simulate};
+pub use run::{CommandCursor, RunSummary, run, run_driven, run_observed, simulate};
 pub use scenario::{MissionSettings, RenderSettings, Scenario, ScenarioError};
 pub use sim::{Sim, VehicleState};
 pub use sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};

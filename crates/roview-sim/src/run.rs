@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::command::Command;
 use crate::input_log::InputLog;
 use crate::sim::Sim;
+use crate::sim_config::SimConfig;
 use crate::sim_error::SimError;
 use crate::telemetry::Telemetry;
 
@@ -56,22 +57,62 @@ pub fn run<E>(
 /// render, stream or score it; the sim is only read).
 pub fn run_observed<E>(
     log: &InputLog,
+    on_step: impl FnMut(&Sim, &Command, &Telemetry) -> Result<(), E>,
+) -> Result<(RunSummary, Option<SimError>), E> {
+    let mut cursor = CommandCursor::new(log);
+    run_loop(
+        &log.config,
+        log.steps,
+        |step, _| Some(cursor.at(step)),
+        on_step,
+    )
+}
+
+/// As [`run_observed`], with each step's command decided by `drive` from
+/// the world as it is (a closed-loop pilot, such as the survey autopilot);
+/// `drive` returning `None` ends the run there. Returns the commands used
+/// too, as a log that replays the run bit for bit.
+pub fn run_driven<E>(
+    config: &SimConfig,
+    max_steps: u64,
+    mut drive: impl FnMut(&Sim) -> Option<Command>,
+    on_step: impl FnMut(&Sim, &Command, &Telemetry) -> Result<(), E>,
+) -> Result<(RunSummary, Option<SimError>, InputLog), E> {
+    let mut log = InputLog::new(config.clone(), max_steps);
+    let (summary, error) = run_loop(
+        config,
+        max_steps,
+        |step, sim| {
+            let command = drive(sim)?;
+            log.record(step, command);
+            Some(command)
+        },
+        on_step,
+    )?;
+    log.steps = summary.steps;
+    Ok((summary, error, log))
+}
+
+fn run_loop<E>(
+    config: &SimConfig,
+    steps: u64,
+    mut next: impl FnMut(u64, &Sim) -> Option<Command>,
     mut on_step: impl FnMut(&Sim, &Command, &Telemetry) -> Result<(), E>,
 ) -> Result<(RunSummary, Option<SimError>), E> {
     let mut summary = RunSummary {
-        steps_planned: log.steps,
-        dt_s: log.config.dt_s(),
+        steps_planned: steps,
+        dt_s: config.dt_s(),
         max_depth_m: f64::NEG_INFINITY,
         ..RunSummary::default()
     };
-    let mut sim = match Sim::new(log.config.clone()) {
+    let mut sim = match Sim::new(config.clone()) {
         Ok(sim) => sim,
         Err(e) => {
             summary.error = Some(e.to_string());
             return Ok((summary, Some(e)));
         }
     };
-    if let Some(t) = &log.config.tether {
+    if let Some(t) = &config.tether {
         summary.tether_anchor_m = Some(t.anchor_m.to_array());
         summary.tether_max_strain = Some(0.0);
         summary.tether_snagged_s = Some(0.0);
@@ -79,9 +120,10 @@ pub fn run_observed<E>(
     let start = sim.vehicle_state().position_m;
     let mut last = [start.x, start.y, start.z];
     summary.final_position_m = last;
-    let mut cursor = CommandCursor::new(log);
-    for step in 0..log.steps {
-        let command = cursor.at(step);
+    for step in 0..steps {
+        let Some(command) = next(step, &sim) else {
+            break;
+        };
         let row = match sim.step(&command) {
             Ok(row) => row,
             Err(e) => {

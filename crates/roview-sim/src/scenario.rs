@@ -75,6 +75,8 @@ pub struct InputPoint {
     pub reel: Reel,
     /// The camera's shutter held with it (the mission captures).
     pub capture: bool,
+    /// Where the camera's tilt mount points, degrees, + up (0 level).
+    pub camera_tilt_deg: f64,
 }
 
 /// The umbilical as the scenario sets it.
@@ -130,6 +132,10 @@ pub struct MissionSettings {
     /// water, motion blur, light on the target) into its score (default
     /// false: the paper's lenient rule).
     pub strict: bool,
+    /// Fly the dive with the survey autopilot: it plans stand-off poses
+    /// for every inspection point and flies them with the pilot's sticks
+    /// (default false; needs a vessel and no `[[input]]`).
+    pub autopilot: bool,
 }
 
 /// `[render]`: what the renderer draws.
@@ -175,6 +181,7 @@ struct RawScenario {
 #[serde(deny_unknown_fields)]
 struct RawMission {
     strict: Option<bool>,
+    autopilot: Option<Spanned<bool>>,
 }
 
 #[derive(Deserialize)]
@@ -248,6 +255,7 @@ struct RawInput {
     thrust_n: Option<Spanned<[f64; 6]>>,
     reel: Option<Spanned<String>>,
     capture: Option<bool>,
+    camera_tilt_deg: Option<Spanned<f64>>,
 }
 
 impl Scenario {
@@ -414,6 +422,22 @@ impl Scenario {
             vehicle_profile = p.get_ref().clone();
         }
 
+        let autopilot = match raw.mission.as_ref().and_then(|m| m.autopilot.as_ref()) {
+            Some(a) if *a.get_ref() && raw.vessel.is_none() => {
+                return Err(src.error(
+                    a,
+                    "autopilot surveys a vessel: name one with `vessel = \"...\"`",
+                ));
+            }
+            Some(a) if *a.get_ref() && !raw.input.is_empty() => {
+                return Err(src.error(
+                    a,
+                    "autopilot flies the whole dive: remove the [[input]] entries, or set autopilot = false",
+                ));
+            }
+            Some(a) => *a.get_ref(),
+            None => false,
+        };
         let mut inputs = Vec::with_capacity(raw.input.len());
         let mut last_t = 0.0;
         for entry in &raw.input {
@@ -460,12 +484,17 @@ impl Scenario {
                     }
                 },
             };
+            let camera_tilt_deg = match &entry.camera_tilt_deg {
+                None => 0.0,
+                Some(v) => finite_in(&src, v, -45.0, 45.0, "camera_tilt_deg")?,
+            };
             inputs.push(InputPoint {
                 t_s,
                 sticks,
                 thrust_n,
                 reel,
                 capture: entry.capture.unwrap_or(false),
+                camera_tilt_deg,
             });
         }
 
@@ -585,6 +614,7 @@ impl Scenario {
             },
             mission: MissionSettings {
                 strict: raw.mission.as_ref().and_then(|m| m.strict).unwrap_or(false),
+                autopilot,
             },
         })
     }
@@ -605,6 +635,7 @@ impl Scenario {
                 thrust_n: input.thrust_n,
                 reel: input.reel,
                 capture: input.capture,
+                camera_tilt_rad: input.camera_tilt_deg.to_radians(),
             };
             match schedule.last_mut() {
                 Some(last) if last.0 == step => last.1 = command,

@@ -11,6 +11,7 @@ use roview_ocean::frames::{
 use roview_tether::{Obstacles, Tether, Water};
 use roview_vessel::{Harbour, Vessel};
 
+use crate::camera_mount::{CameraMount, CameraMountParameters};
 use crate::command::Command;
 use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
 use crate::sim_error::SimError;
@@ -45,6 +46,8 @@ pub struct VehicleState {
     pub world_from_body: DQuat,
     /// Body velocity ν = [u, v, w, p, q, r], Fossen body frame.
     pub nu: Vector6<f64>,
+    /// The pilot camera's tilt on its mount, rad, + up.
+    pub camera_tilt_rad: f64,
 }
 
 impl VehicleState {
@@ -76,6 +79,7 @@ pub struct Sim {
     obstacles: Obstacles,
     harbour: Option<Harbour>,
     tether_load_world_n: DVec3,
+    camera_mount: CameraMount,
 }
 
 impl Sim {
@@ -189,6 +193,7 @@ impl Sim {
             obstacles,
             harbour,
             tether_load_world_n: DVec3::ZERO,
+            camera_mount: CameraMount::new(CameraMountParameters::default()),
         };
         sim.last_submerged_fraction = sim.submerged_fraction(&sim.vehicle_state());
         Ok(sim)
@@ -245,6 +250,7 @@ impl Sim {
             position_m: body.translation().as_dvec3(),
             world_from_body: q,
             nu: Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z),
+            camera_tilt_rad: self.camera_mount.tilt_rad(),
         }
     }
 
@@ -372,6 +378,7 @@ impl Sim {
         body.set_linvel(v_world.as_vec3(), true);
         body.set_angvel(w_world.as_vec3(), true);
         self.world.step();
+        self.camera_mount.step(command.camera_tilt_rad, dt);
         self.step_index += 1;
         self.last_submerged_fraction = fraction;
 
@@ -436,6 +443,7 @@ impl Sim {
             tether_required_m: self.tether.as_ref().map(|t| t.required_m() as f64),
             tether_strain: self.tether.as_ref().map(|t| t.strain() as f64),
             tether_state: self.tether.as_ref().map_or("", |t| t.state().name()),
+            camera_tilt_deg: state.camera_tilt_rad.to_degrees(),
         }
     }
 }

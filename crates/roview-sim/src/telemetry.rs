@@ -59,11 +59,13 @@ pub struct Telemetry {
     pub tether_strain: Option<f64>,
     /// `slack`, `reach_limit` or `snagged` (empty without a tether).
     pub tether_state: &'static str,
+    /// The pilot camera's tilt, degrees, + up.
+    pub camera_tilt_deg: f64,
 }
 
 impl Telemetry {
     /// The CSV header, in column order.
-    pub const COLUMNS: [&'static str; 24] = [
+    pub const COLUMNS: [&'static str; 25] = [
         "t_s",
         "x_m",
         "y_m",
@@ -88,5 +90,6 @@ impl Telemetry {
         "tether_required_m",
         "tether_strain",
         "tether_state",
+        "camera_tilt_deg",
     ];
 }

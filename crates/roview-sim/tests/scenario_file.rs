@@ -31,7 +31,22 @@ fn inputs_apply_from_the_first_step_at_or_after_their_time() {
 
 #[test]
 fn errors_name_line_column_and_field() {
-    let cases: [(&str, usize, &str); 7] = [
+    let cases: [(&str, usize, &str); 10] = [
+        (
+            "duration_s = 1\n[[input]]\nt_s = 0\ncamera_tilt_deg = 60\n",
+            4,
+            "input[0].camera_tilt_deg",
+        ),
+        (
+            "duration_s = 1\n[mission]\nautopilot = true\n",
+            3,
+            "mission.autopilot",
+        ),
+        (
+            "duration_s = 1\nvessel = \"harbour-tug\"\n[mission]\nautopilot = true\n[[input]]\nt_s = 0\n",
+            4,
+            "mission.autopilot",
+        ),
         (
             "duration_s = 1\n[ocean]\ncurrent_kn = 9\n",
             3,

@@ -356,3 +356,28 @@ fn full_surge_holds_its_heading_despite_the_munk_moment() {
         );
     }
 }
+
+/// The camera's tilt mount follows the command at its slew rate and stops
+/// at its travel, while the vehicle itself stays level.
+#[test]
+fn the_camera_tilts_on_its_mount_and_the_vehicle_stays_level() {
+    let mut sim = Sim::new(SimConfig::open_water(VehicleParameters::roview())).unwrap();
+    let up = Command {
+        camera_tilt_rad: 80f64.to_radians(),
+        ..Command::default()
+    };
+    let steps_per_s = (1.0 / sim.dt_s()).round() as usize;
+    for _ in 0..steps_per_s / 4 {
+        sim.step(&up).unwrap();
+    }
+    // A quarter second at 60°/s.
+    let quarter = sim.vehicle_state().camera_tilt_rad.to_degrees();
+    assert!((quarter - 15.0).abs() < 0.5, "{quarter}");
+    for _ in 0..steps_per_s {
+        sim.step(&up).unwrap();
+    }
+    let state = sim.vehicle_state();
+    assert!((state.camera_tilt_rad.to_degrees() - 45.0).abs() < 1e-9);
+    let (roll, pitch, _) = state.euler_rad();
+    assert!(roll.abs() < 1e-6 && pitch.abs() < 1e-6);
+}
