@@ -15,7 +15,9 @@ cd "$(dirname "$0")/.."
 # - ffmpeg, chromium, chromium-driver: real clients of the instructor's
 #   stream (ffmpeg decodes the MJPEG; Chromium, driven over WebDriver,
 #   shows the viewer page).
-packages=(mesa-vulkan-drivers libvulkan1
+# - pkg-config, libudev-dev, libasound2-dev: the game's gamepad (gilrs)
+#   and sound (rodio over ALSA) build against them.
+packages=(pkg-config libudev-dev libasound2-dev mesa-vulkan-drivers libvulkan1
   xvfb xauth libx11-6 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon0
   libxkbcommon-x11-0 libwayland-client0
   ffmpeg chromium chromium-driver)

@@ -196,6 +196,16 @@ impl Live {
     pub fn viewers(&self) -> usize {
         self.stream.viewers()
     }
+
+    /// The viewer page's address (with the token when one is required).
+    pub fn url(&self) -> String {
+        self.stream.url()
+    }
+
+    /// The stream's frame rate, fps.
+    pub fn fps(&self) -> f64 {
+        self.options.fps
+    }
 }
 
 /// The viewer page's telemetry from a step's row and the survey's

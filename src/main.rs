@@ -1,10 +1,12 @@
 //! `roview`: the ROView simulator binary.
 //!
-//! Today it runs headless: `roview headless` runs a scenario file to its
-//! end as fast as the machine allows and `roview replay` re-runs a command
-//! log bit for bit. The game window (a later issue) will start when no
-//! subcommand is given; until then that prints this help.
+//! With no subcommand it is the game: the launch menu in a window (or
+//! `--scenario FILE` to dive straight away). The subcommands are the
+//! tools: `roview headless` runs a scenario file to its end as fast as the
+//! machine allows, `roview replay` re-runs a command log bit for bit,
+//! `render`, `view` and `vessels` draw and inspect.
 
+mod game;
 mod headless;
 mod live;
 mod render_cmd;
@@ -20,10 +22,25 @@ use clap::{Parser, Subcommand};
 
 /// A pilot-training simulator for light inspection-class ROVs.
 #[derive(Parser)]
-#[command(name = "roview", version, about, long_about = None)]
+#[command(name = "roview", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Commands>,
+    /// Dive this scenario straight away (no menu).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Quit cleanly after this many seconds (scripts and tests).
+    #[arg(long, value_name = "S")]
+    quit_after_s: Option<f64>,
+    /// With --quit-after-s: write the last frame shown, read back from the
+    /// window, to this PNG.
+    #[arg(long, value_name = "F.png", requires = "quit_after_s")]
+    screenshot: Option<PathBuf>,
+    /// Window size, px.
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = render_cmd::parse_size)]
+    size: (u32, u32),
+    #[command(flatten)]
+    stream: live::StreamArgs,
 }
 
 #[derive(Subcommand)]
@@ -125,6 +142,7 @@ enum Commands {
 }
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -201,11 +219,16 @@ fn main() -> ExitCode {
                 }
             }
         }
-        None => {
-            use clap::CommandFactory;
-            let _ = Cli::command().print_help();
-            Ok(())
-        }
+        None => cli.stream.options(false).and_then(|stream| {
+            game::run(game::GameArgs {
+                scenario: cli.scenario,
+                quit_after_s: cli.quit_after_s,
+                screenshot: cli.screenshot,
+                size: cli.size,
+                stream,
+                started,
+            })
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

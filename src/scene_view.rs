@@ -86,11 +86,32 @@ impl SceneBuilder {
         self.lights = on;
     }
 
+    /// Sets the quality preset (the game's settings).
+    pub fn set_quality(&mut self, quality: Quality) {
+        self.quality = quality;
+    }
+
     /// The scene of the sim's present moment from `camera`.
     pub fn scene(&self, sim: &Sim, camera: CameraKind, view: View) -> RenderScene {
-        let state = sim.vehicle_state();
+        self.scene_with(sim, &sim.vehicle_state(), camera, view)
+    }
+
+    /// The scene with the vehicle at `state` rather than where the sim has
+    /// it: the game's render interpolation between the last two steps, and
+    /// the vehicle hanging from the quay before it is deployed.
+    pub fn scene_with(
+        &self,
+        sim: &Sim,
+        state: &roview_sim::VehicleState,
+        camera: CameraKind,
+        view: View,
+    ) -> RenderScene {
+        let state = *state;
         let p = state.position_m.as_vec3();
-        let (fpv, forward) = fpv_eye(&state);
+        let (fpv, look) = fpv_eye(&state);
+        // The frame's own forward: the lamps are fixed to it, and only the
+        // camera tilts.
+        let forward = (state.world_from_body * DVec3::X).as_vec3();
         let mut scene = RenderScene::open_water(self.visibility_m);
         scene.swell = sim.config().ocean.swell.clone();
         scene.time_s = sim.time_s();
@@ -114,7 +135,7 @@ impl SceneBuilder {
         scene.camera = match (camera, sim.harbour()) {
             (CameraKind::Fpv, _) => Camera {
                 position: fpv,
-                forward,
+                forward: look,
                 up: Vec3::Y,
                 fov_y_deg: FPV_FOV_Y_DEG,
             },

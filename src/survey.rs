@@ -185,6 +185,32 @@ impl Survey {
         new
     }
 
+    /// Whether the mission is over (every point captured).
+    pub fn is_over(&self) -> bool {
+        self.mission.as_ref().is_some_and(|(m, _)| m.is_over())
+    }
+
+    /// The reticle's lock: the uncaptured point nearest the frame's centre
+    /// that the shutter would capture now, with where it is on screen
+    /// (x, y in −1..1, right and up).
+    pub fn lock(&self, state: &roview_sim::VehicleState) -> Option<(String, f32, f32)> {
+        let (mission, occluders) = self.mission.as_ref()?;
+        let camera = pilot_camera(state);
+        mission
+            .points()
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !mission.is_captured(*i))
+            .filter(|(_, p)| {
+                roview_mission::assess(p, &camera, occluders, mission.params()).is_ok()
+            })
+            .filter_map(|(_, p)| {
+                let (x, y, _) = camera.project(p.position_m)?;
+                Some((p.name.clone(), x, y))
+            })
+            .min_by(|a, b| (a.1.hypot(a.2)).total_cmp(&b.1.hypot(b.2)))
+    }
+
     /// (score, captured, total) so far, for the stream's telemetry.
     pub fn progress(&self, time_s: f64) -> Option<(u32, usize, usize)> {
         self.mission.as_ref().map(|(m, _)| {

@@ -23,7 +23,9 @@ pub enum Presented {
 }
 
 /// Something drawn over the scene in the same frame (the HUD): gets the
-/// device, the queue, the swapchain view, its format and size.
+/// device, the queue, a view of the swapchain texture, its format (the
+/// non-sRGB twin of an sRGB swapchain, for UI that encodes its own gamma)
+/// and size.
 pub type Overlay<'a> = dyn FnMut(&wgpu::Device, &wgpu::Queue, &wgpu::TextureView, wgpu::TextureFormat, (u32, u32))
     + 'a;
 
@@ -81,6 +83,12 @@ impl WindowRenderer {
         if caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
             config.usage |= wgpu::TextureUsages::COPY_SRC;
         }
+        // The overlay (egui) writes gamma-encoded colours itself, so it
+        // draws through a non-sRGB view of the same texture.
+        let linear = format.remove_srgb_suffix();
+        if linear != format {
+            config.view_formats = vec![linear];
+        }
         config.present_mode = wgpu::PresentMode::AutoVsync;
         config.desired_maximum_frame_latency = 2;
         surface.configure(&renderer.device, &config);
@@ -101,6 +109,20 @@ impl WindowRenderer {
     /// The swapchain's format.
     pub fn format(&self) -> wgpu::TextureFormat {
         self.config.format
+    }
+
+    /// Vertical sync on (frames wait for the display) or off (as fast as
+    /// the device draws, where the surface allows it).
+    pub fn set_vsync(&mut self, on: bool) {
+        let mode = if on {
+            wgpu::PresentMode::AutoVsync
+        } else {
+            wgpu::PresentMode::AutoNoVsync
+        };
+        if self.config.present_mode != mode {
+            self.config.present_mode = mode;
+            self.surface.configure(&self.renderer.device, &self.config);
+        }
     }
 
     /// Follows the window's new size (zero sizes, a minimised window, are
@@ -146,11 +168,21 @@ impl WindowRenderer {
             .renderer
             .render_to_view(scene, &view, self.config.format, w, h);
         if let Some(draw) = overlay {
+            let format = self
+                .config
+                .view_formats
+                .first()
+                .copied()
+                .unwrap_or(self.config.format);
+            let overlay_view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(format),
+                ..Default::default()
+            });
             draw(
                 &self.renderer.device,
                 &self.renderer.queue,
-                &view,
-                self.config.format,
+                &overlay_view,
+                format,
                 (w, h),
             );
         }

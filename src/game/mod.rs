@@ -1,0 +1,785 @@
+//! The game a trainee plays: `roview` with no subcommand opens the launch
+//! menu; `roview --scenario FILE` dives straight away. One winit window,
+//! the wgpu renderer on its surface, egui over it (menus and the HUD,
+//! never in captures or the stream), the fixed-step sim fed the pilot's
+//! keyboard and gamepad as commands, sound, and settings that persist in
+//! the user's config folder.
+//!
+//! The loop: the wall clock only decides how many fixed steps a frame
+//! takes (capped at 250 ms of catch-up) and how far to interpolate the
+//! vehicle between the last two; the sim itself never reads it.
+
+mod audio;
+mod devices;
+mod dive;
+mod egui_layer;
+mod hud;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use glam::Vec3;
+use roview_game::{
+    Action, DiveDirs, InputEvent, InputMapper, ResultsView, Screen, ScreenEvent, Screens, Settings,
+    SettingsStore, Transition, VideoQuality,
+};
+use roview_render::{Quality, RenderScene, View, WindowRenderer};
+use roview_sim::{Scenario, Sim};
+use roview_vessel::VesselLibrary;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{Fullscreen, Window, WindowId};
+
+use crate::headless::HeadlessError;
+use crate::live::{Live, StreamOptions};
+use crate::scene_view::{CameraKind, SceneBuilder};
+use audio::Audio;
+use devices::{Gamepads, key_of};
+use dive::Dive;
+use egui_layer::EguiLayer;
+
+/// What the command line asked of the game.
+pub struct GameArgs {
+    /// Dive this scenario straight away instead of showing the menu.
+    pub scenario: Option<PathBuf>,
+    /// Close cleanly after this many seconds (scripts, tests, benches).
+    pub quit_after_s: Option<f64>,
+    /// Write the last frame shown, read back from the window, here.
+    pub screenshot: Option<PathBuf>,
+    /// Window size, px.
+    pub size: (u32, u32),
+    /// Serve the instructor's stream.
+    pub stream: Option<StreamOptions>,
+    /// When the process started, for the startup time.
+    pub started: Instant,
+}
+
+/// The results screen's state.
+struct ResultsScreen {
+    view: ResultsView,
+    thumbnails: Vec<egui::TextureHandle>,
+    enlarged: Option<usize>,
+    saved_to: Option<String>,
+}
+
+/// The menu's fly-over of the chosen vessel.
+struct FlyOver {
+    vessel: String,
+    sim: Sim,
+    builder: SceneBuilder,
+    length_m: f32,
+}
+
+struct Game {
+    args: GameArgs,
+    settings: Settings,
+    store: Option<SettingsStore>,
+    dives: Option<DiveDirs>,
+    vessels: Vec<(String, String)>,
+    window: Option<Arc<Window>>,
+    renderer: Option<WindowRenderer>,
+    egui: Option<EguiLayer>,
+    screens: Screens,
+    input: InputMapper,
+    pads: Gamepads,
+    audio: Audio,
+    fly_over: Option<FlyOver>,
+    dive: Option<Dive>,
+    /// The scenario of the last dive, for "fly again".
+    last_scenario: Option<Scenario>,
+    results: Option<ResultsScreen>,
+    hud_visible: bool,
+    cue: Option<(String, Instant)>,
+    live: Option<Live>,
+    last_frame: Option<Instant>,
+    opened: Option<Instant>,
+    first_frame: bool,
+    dive_frames: (u64, Duration),
+    warned_at: Option<Instant>,
+    quitting: bool,
+    error: Option<HeadlessError>,
+}
+
+/// Runs the game until the player quits.
+pub fn run(args: GameArgs) -> Result<(), HeadlessError> {
+    let store = std::env::var_os("ROVIEW_CONFIG_DIR")
+        .map(|d| SettingsStore::at(PathBuf::from(d).join("settings.toml")))
+        .or_else(SettingsStore::default_location);
+    let dives = std::env::var_os("ROVIEW_DATA_DIR")
+        .map(|d| DiveDirs::at(PathBuf::from(d).join("dives")))
+        .or_else(DiveDirs::default_location);
+    let mut cue = None;
+    let settings = match &store {
+        Some(store) => {
+            let loaded = store.load();
+            for w in &loaded.warnings {
+                tracing::warn!("{w}");
+            }
+            if !loaded.warnings.is_empty() {
+                cue = Some((
+                    "Your settings file could not be read: defaults are in use (see the log)"
+                        .to_owned(),
+                    Instant::now() + Duration::from_secs(6),
+                ));
+            }
+            loaded.settings
+        }
+        None => {
+            tracing::warn!("no config folder on this system: settings will not be kept");
+            Settings::default()
+        }
+    };
+    let library = VesselLibrary::discover();
+    let vessels = library
+        .entries
+        .iter()
+        .filter_map(|e| e.description.as_ref().ok())
+        .map(|d| (d.name.clone(), d.title.clone()))
+        .collect();
+    let live = args
+        .stream
+        .clone()
+        .map(|o| {
+            let scenario =
+                Scenario::parse("duration_s = 1.0\n", "stream").map_err(HeadlessError::Scenario)?;
+            Live::start(o, &scenario, true)
+        })
+        .transpose()?;
+    let mut input = InputMapper::new(settings.input_settings());
+    let pads = Gamepads::open();
+    if let Some(name) = pads.connected() {
+        input.handle(&InputEvent::GamepadConnected { name });
+    }
+    let audio = Audio::open(settings.volume, settings.muted);
+    let event_loop = EventLoop::new()
+        .map_err(|e| HeadlessError::Render(format!("no window system to open a window on: {e}")))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut game = Game {
+        args,
+        settings,
+        store,
+        dives,
+        vessels,
+        window: None,
+        renderer: None,
+        egui: None,
+        screens: Screens::new(),
+        input,
+        pads,
+        audio,
+        fly_over: None,
+        dive: None,
+        last_scenario: None,
+        results: None,
+        hud_visible: true,
+        cue,
+        live,
+        last_frame: None,
+        opened: None,
+        first_frame: true,
+        dive_frames: (0, Duration::ZERO),
+        warned_at: None,
+        quitting: false,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut game)
+        .map_err(|e| HeadlessError::Render(format!("the window's event loop failed: {e}")))?;
+    let (n, total) = game.dive_frames;
+    if n > 0 {
+        tracing::info!(
+            "dive frames: {n}, mean frame {:.1} ms (sim + render + HUD)",
+            total.as_secs_f64() * 1e3 / n as f64
+        );
+    }
+    match game.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// The scenario of the menu's choices: the chosen vessel at the quay, its
+/// water and fouling, the current, the umbilical on the reel.
+fn scenario_of(settings: &Settings) -> Result<Scenario, HeadlessError> {
+    let quality = match settings.quality {
+        VideoQuality::Low => "low",
+        VideoQuality::Medium => "medium",
+        VideoQuality::High => "high",
+    };
+    let text = format!(
+        "duration_s = 7200.0\nvessel = \"{}\"\nvisibility_m = {:.1}\nfouling_lof = {}\n\
+         [ocean]\npreset = \"calm\"\ncurrent_kn = {:.2}\ncurrent_toward_deg = 90.0\n\
+         [tether]\nenabled = true\n[render]\nquality = \"{quality}\"\n",
+        settings.vessel.replace(['"', '\\'], ""),
+        settings.visibility_m,
+        settings.fouling_lof,
+        settings.current_kn,
+    );
+    Scenario::parse(&text, "the launch menu's choices").map_err(HeadlessError::Scenario)
+}
+
+fn quality_of(q: VideoQuality) -> Quality {
+    match q {
+        VideoQuality::Low => Quality::Low,
+        VideoQuality::Medium => Quality::Medium,
+        VideoQuality::High => Quality::High,
+    }
+}
+
+impl Game {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: HeadlessError) {
+        tracing::error!("{e}");
+        self.error = Some(e);
+        self.quit(event_loop);
+    }
+
+    fn quit(&mut self, event_loop: &ActiveEventLoop) {
+        self.save_settings();
+        self.quitting = true;
+        event_loop.exit();
+    }
+
+    fn save_settings(&self) {
+        if let Some(store) = &self.store
+            && let Err(e) = store.save(&self.settings)
+        {
+            tracing::warn!("cannot save settings to {}: {e}", store.path().display());
+        }
+    }
+
+    fn show_cue(&mut self, text: impl Into<String>, for_s: f64) {
+        self.cue = Some((text.into(), Instant::now() + Duration::from_secs_f64(for_s)));
+    }
+
+    fn apply_settings(&mut self) {
+        self.input.set_settings(self.settings.input_settings());
+        self.audio
+            .set_volume(self.settings.volume, self.settings.muted);
+        if let Some(r) = self.renderer.as_mut() {
+            r.set_vsync(self.settings.vsync);
+        }
+        if let Some(w) = &self.window {
+            let want = self
+                .settings
+                .fullscreen
+                .then_some(Fullscreen::Borderless(None));
+            if w.fullscreen().is_some() != want.is_some() {
+                w.set_fullscreen(want);
+            }
+        }
+        let quality = quality_of(self.settings.quality);
+        if let Some(d) = self.dive.as_mut() {
+            d.builder_mut().set_quality(quality);
+        }
+    }
+
+    fn start_dive(&mut self, scenario: Scenario) {
+        let dir = self.dives.as_ref().map(|d| {
+            let secs = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |t| t.as_secs());
+            let vessel = scenario
+                .vessel
+                .as_ref()
+                .map_or("open-water", |v| v.name.as_str());
+            d.dive_dir(&format!("{secs}-{vessel}"))
+        });
+        match Dive::start(scenario.clone(), dir) {
+            Ok(mut dive) => {
+                dive.builder_mut()
+                    .set_quality(quality_of(self.settings.quality));
+                self.input.release_all();
+                self.last_scenario = Some(scenario);
+                self.dive = Some(dive);
+                self.results = None;
+            }
+            Err(e) => {
+                tracing::error!("cannot start the dive: {e}");
+                self.show_cue(format!("Cannot start the dive: {e}"), 8.0);
+                self.screens.handle(ScreenEvent::BackToMenu);
+            }
+        }
+    }
+
+    fn carry_out(
+        &mut self,
+        event: ScreenEvent,
+        transition: Transition,
+        event_loop: &ActiveEventLoop,
+    ) {
+        match transition {
+            Transition::StartNewDive => {
+                self.save_settings();
+                // "Dive" on the menu takes the menu's choices; restart and
+                // fly again repeat the last dive, as does a scenario file.
+                let fresh = event == ScreenEvent::StartDive && self.args.scenario.is_none();
+                let scenario = match &self.last_scenario {
+                    Some(s) if !fresh => Ok(s.clone()),
+                    _ => scenario_of(&self.settings),
+                };
+                match scenario {
+                    Ok(s) => self.start_dive(s),
+                    Err(e) => {
+                        self.show_cue(format!("{e}"), 8.0);
+                        self.screens.handle(ScreenEvent::BackToMenu);
+                    }
+                }
+            }
+            Transition::ShowResults => self.show_results(),
+            Transition::AbandonDive | Transition::ShowMenu => {
+                self.dive = None;
+                self.results = None;
+            }
+            Transition::SaveAndQuit => self.quit(event_loop),
+            Transition::HideSettings => {
+                self.apply_settings();
+                self.save_settings();
+            }
+            Transition::PauseSim
+            | Transition::ResumeSim
+            | Transition::ShowSettings
+            | Transition::None => {}
+        }
+    }
+
+    fn event(&mut self, event: ScreenEvent, event_loop: &ActiveEventLoop) {
+        let transition = self.screens.handle(event);
+        self.carry_out(event, transition, event_loop);
+    }
+
+    fn show_results(&mut self) {
+        let Some(dive) = self.dive.as_mut() else {
+            return;
+        };
+        dive.end();
+        let saved_to = match dive.save() {
+            Ok(dir) => dir.map(|d| d.display().to_string()),
+            Err(e) => {
+                tracing::warn!("cannot save the dive: {e}");
+                None
+            }
+        };
+        let Some(results) = dive.results() else {
+            return;
+        };
+        let view = ResultsView::new(&results, &dive.points(), &dive.gallery);
+        let thumbnails = match &self.egui {
+            Some(layer) => dive
+                .gallery
+                .iter()
+                .filter_map(|g| load_texture(&layer.ctx, &g.path))
+                .collect(),
+            None => Vec::new(),
+        };
+        self.results = Some(ResultsScreen {
+            view,
+            thumbnails,
+            enlarged: None,
+            saved_to,
+        });
+    }
+
+    fn act(&mut self, action: Action, event_loop: &ActiveEventLoop) {
+        match action {
+            Action::Pause => self.event(ScreenEvent::Pause, event_loop),
+            Action::ToggleHud => self.hud_visible = !self.hud_visible,
+            Action::ToggleFullscreen => {
+                self.settings.fullscreen = !self.settings.fullscreen;
+                self.apply_settings();
+            }
+            _ if !self.screens.sim_running() => {}
+            Action::Capture => {
+                if let Some(d) = self.dive.as_mut() {
+                    d.press_shutter();
+                }
+            }
+            Action::ToggleLights => {
+                if let Some(d) = self.dive.as_mut() {
+                    d.toggle_lights();
+                }
+            }
+            Action::NextCamera => {
+                if let Some(d) = self.dive.as_mut() {
+                    d.next_camera();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn input_event(&mut self, event: InputEvent, event_loop: &ActiveEventLoop) {
+        for action in self.input.handle(&event) {
+            self.act(action, event_loop);
+        }
+    }
+
+    /// The menu's scene: an orbit above the water round the chosen vessel.
+    fn fly_over_scene(&mut self, t_s: f64) -> Option<RenderScene> {
+        if self
+            .fly_over
+            .as_ref()
+            .is_none_or(|f| f.vessel != self.settings.vessel)
+        {
+            let mut look = self.settings.clone();
+            look.quality = VideoQuality::Low;
+            let scenario = scenario_of(&look).ok()?;
+            let sim = Sim::new(scenario.sim_config()).ok()?;
+            let builder = SceneBuilder::new(&sim, &scenario);
+            let length_m = scenario.vessel.as_ref().map_or(30.0, |v| v.hull.length_m);
+            self.fly_over = Some(FlyOver {
+                vessel: self.settings.vessel.clone(),
+                sim,
+                builder,
+                length_m,
+            });
+        }
+        let f = self.fly_over.as_ref()?;
+        let mut scene = f.builder.scene(&f.sim, CameraKind::Orbit, View::Final);
+        let a = (0.06 * t_s) as f32;
+        let r = 0.55 * f.length_m + 12.0;
+        let eye = Vec3::new(r * a.cos(), 0.18 * f.length_m + 4.0, r * a.sin());
+        scene.camera.position = eye;
+        scene.camera.forward = Vec3::new(0.0, -1.0, 0.0) - eye;
+        scene.water = roview_ocean::WaterOptics::from_visibility(self.settings.visibility_m);
+        scene.fouling_lof = self.settings.fouling_lof;
+        Some(scene)
+    }
+
+    fn frame(&mut self, event_loop: &ActiveEventLoop) {
+        let now = Instant::now();
+        let frame_s = self.last_frame.map_or(0.0, |t| (now - t).as_secs_f64());
+        self.last_frame = Some(now);
+        let t_s = self.opened.map_or(0.0, |t| (now - t).as_secs_f64());
+        for event in self.pads.poll() {
+            self.input_event(event, event_loop);
+        }
+        if self.quitting {
+            return;
+        }
+        let running = self.screens.sim_running();
+        if running {
+            self.input.advance(frame_s);
+        }
+        // The dive's fixed steps.
+        if running && let Some(dive) = self.dive.as_mut() {
+            let lent = self.renderer.as_ref().map(|r| &r.renderer);
+            match dive.advance(frame_s, &self.input, lent) {
+                Ok(events) => {
+                    if events.splash {
+                        self.audio.splash();
+                    }
+                    if events.shutter {
+                        self.audio.shutter();
+                    }
+                    for c in &events.captured {
+                        let text = format!("Captured {} · +{}", c.name, c.score);
+                        self.cue = Some((text, Instant::now() + Duration::from_secs(3)));
+                    }
+                    let t = &dive.telemetry;
+                    let thrust = (t.tau_x_n.hypot(t.tau_y_n).hypot(t.tau_z_n) / 120.0).min(1.0);
+                    self.audio.set_thrust(thrust);
+                    let strained =
+                        t.tether_strain.is_some_and(|s| s > 0.8) || t.tether_state == "snagged";
+                    if strained
+                        && self
+                            .warned_at
+                            .is_none_or(|w| now - w > Duration::from_millis(1500))
+                    {
+                        self.audio.warning();
+                        self.warned_at = Some(now);
+                    }
+                    if let Some(live) = self.live.as_mut() {
+                        let progress = dive.survey.progress(dive.sim.time_s());
+                        let row = dive.telemetry;
+                        if let Err(e) = live.after_step(&dive.sim, &row, lent, progress) {
+                            tracing::warn!("stream: {e}");
+                        }
+                    }
+                }
+                Err(e) => return self.fail(event_loop, e),
+            }
+            if dive.is_over() {
+                self.event(ScreenEvent::DiveEnded, event_loop);
+            }
+        } else {
+            self.audio.set_thrust(0.0);
+        }
+        // The picture.
+        let scene = match (&self.dive, self.screens.screen()) {
+            (Some(d), Screen::Dive { .. } | Screen::Results) => Some(d.scene()),
+            _ => self.fly_over_scene(t_s),
+        };
+        let Some(scene) = scene else {
+            return;
+        };
+        // The UI over it.
+        let choice = self.ui(&scene);
+        let (Some(renderer), Some(layer)) = (self.renderer.as_mut(), self.egui.as_mut()) else {
+            return;
+        };
+        if let Some(Err(e)) = renderer.renderer.reload_if_changed() {
+            tracing::warn!("shader reload failed, keeping the last good pipelines: {e}");
+        }
+        let mut paint =
+            |device: &wgpu::Device,
+             queue: &wgpu::Queue,
+             view: &wgpu::TextureView,
+             format: wgpu::TextureFormat,
+             size: (u32, u32)| layer.paint(device, queue, view, format, size);
+        let quit_now = self.args.quit_after_s.is_some_and(|q| t_s >= q);
+        if quit_now && self.args.screenshot.is_some() {
+            let _ = renderer.read_next_frame();
+        }
+        let presented = renderer.present(&scene, Some(&mut paint));
+        let shot = quit_now.then(|| renderer.take_read_frame()).flatten();
+        if let Err(e) = presented {
+            return self.fail(event_loop, HeadlessError::Render(e.to_string()));
+        }
+        if self.first_frame {
+            self.first_frame = false;
+            tracing::info!(
+                "first frame after {:.0} ms",
+                self.args.started.elapsed().as_secs_f64() * 1e3
+            );
+        }
+        if matches!(self.screens.screen(), Screen::Dive { paused: false }) {
+            self.dive_frames.0 += 1;
+            self.dive_frames.1 += now.elapsed();
+        }
+        if let Some(c) = choice {
+            self.event(c, event_loop);
+        }
+        if quit_now {
+            if let (Some(path), Some(frame)) = (&self.args.screenshot, shot)
+                && let Err(e) = crate::render_cmd::write_rgba_png(path, &frame)
+            {
+                return self.fail(event_loop, e);
+            }
+            tracing::info!("quitting after {t_s:.1} s as asked");
+            return self.quit(event_loop);
+        }
+        if let Some(w) = &self.window {
+            w.request_redraw();
+        }
+    }
+
+    /// Runs this frame's UI; returns the screen event the player chose.
+    fn ui(&mut self, scene: &RenderScene) -> Option<ScreenEvent> {
+        let (w, h) = self.renderer.as_ref().map_or((16, 9), |r| r.size());
+        let view = roview_mission::CameraView {
+            position: scene.camera.position,
+            forward: scene.camera.forward,
+            up: scene.camera.up,
+            fov_y_deg: scene.camera.fov_y_deg,
+            aspect: w as f32 / h.max(1) as f32,
+        };
+        let window = self.window.clone()?;
+        let mut event = None;
+        let screen = self.screens.screen();
+        let settings_open = self.screens.settings_open();
+        let cue = self
+            .cue
+            .as_ref()
+            .filter(|(_, until)| Instant::now() < *until)
+            .map(|(t, _)| t.clone());
+        let hud_data = self.dive.as_ref().map(|d| {
+            let t = &d.telemetry;
+            let state = d.sim.vehicle_state();
+            hud::HudData {
+                heading_deg: t.heading_deg,
+                depth_m: t.depth_m,
+                altitude_m: t.altitude_m,
+                surge_mps: t.u_mps,
+                heave_up_mps: -t.w_mps,
+                yaw_rate_dps: t.r_dps,
+                tilt_deg: t.camera_tilt_deg,
+                mission: d.survey.progress(d.sim.time_s()),
+                dive_s: d.sim.time_s(),
+                stream: self.live.as_ref().map(|l| (l.url(), l.viewers(), l.fps())),
+                lock: if d.camera == CameraKind::Fpv {
+                    d.survey.lock(&state)
+                } else {
+                    None
+                },
+                tether: d.sim.tether().map(|tether| {
+                    (
+                        f64::from(tether.deployed_m()),
+                        f64::from(tether.parameters().capacity_m),
+                        f64::from(tether.strain()),
+                        tether.state().name().to_owned(),
+                    )
+                }),
+                device: self.input.active_device().clone(),
+                cue: d.deploy.cue().map(str::to_owned).or(cue.clone()),
+                lights: d.lights,
+                splash: d.splash().and_then(|(age, at)| {
+                    let (x, y, depth) = view.project(at)?;
+                    Some((age, x, y, depth))
+                }),
+            }
+        });
+        let audio = self.audio.is_available();
+        let layer = self.egui.as_mut()?;
+        let settings = &mut self.settings;
+        let vessels = &self.vessels;
+        let hud_visible = self.hud_visible;
+        let mut results = self.results.as_mut();
+        layer.run(&window, |ctx| {
+            if settings_open {
+                if hud::settings_panel(ctx, settings, audio) {
+                    event = Some(ScreenEvent::CloseSettings);
+                }
+                return;
+            }
+            match screen {
+                Screen::Menu => {
+                    if let Some(c) = &cue {
+                        egui::Area::new(egui::Id::unique("notice"))
+                            .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 20.0))
+                            .show(ctx, |ui| ui.label(egui::RichText::new(c).color(hud::WARN)));
+                    }
+                    event = match hud::menu(ctx, settings, vessels) {
+                        Some(hud::MenuChoice::Dive) => Some(ScreenEvent::StartDive),
+                        Some(hud::MenuChoice::Settings) => Some(ScreenEvent::OpenSettings),
+                        Some(hud::MenuChoice::Quit) => Some(ScreenEvent::Quit),
+                        None => None,
+                    };
+                }
+                Screen::Dive { paused } => {
+                    if let Some(d) = &hud_data {
+                        hud::hud(ctx, d, &settings.hud, hud_visible && !paused);
+                    }
+                    if paused {
+                        event = match hud::pause(ctx) {
+                            Some(hud::PauseChoice::Resume) => Some(ScreenEvent::Resume),
+                            Some(hud::PauseChoice::Restart) => Some(ScreenEvent::RestartDive),
+                            Some(hud::PauseChoice::EndDive) => Some(ScreenEvent::DiveEnded),
+                            Some(hud::PauseChoice::Settings) => Some(ScreenEvent::OpenSettings),
+                            Some(hud::PauseChoice::Quit) => Some(ScreenEvent::Quit),
+                            None => None,
+                        };
+                    }
+                }
+                Screen::Results => {
+                    if let Some(r) = results.as_mut() {
+                        event = match hud::results(
+                            ctx,
+                            &r.view,
+                            &r.thumbnails,
+                            &mut r.enlarged,
+                            r.saved_to.as_deref(),
+                        ) {
+                            Some(hud::ResultsChoice::FlyAgain) => Some(ScreenEvent::FlyAgain),
+                            Some(hud::ResultsChoice::Menu) => Some(ScreenEvent::BackToMenu),
+                            None => None,
+                        };
+                    }
+                }
+                Screen::Quitting => {}
+            }
+        });
+        event
+    }
+}
+
+/// A gallery PNG as an egui texture.
+fn load_texture(ctx: &egui::Context, path: &std::path::Path) -> Option<egui::TextureHandle> {
+    let file = std::fs::File::open(path).ok()?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .ok()?;
+    let mut buf = vec![0; reader.output_buffer_size()?];
+    let info = reader.next_frame(&mut buf).ok()?;
+    if info.color_type != png::ColorType::Rgba {
+        return None;
+    }
+    let image = egui::ColorImage::from_rgba_unmultiplied(
+        [info.width as usize, info.height as usize],
+        &buf[..info.buffer_size()],
+    );
+    Some(ctx.load_texture(
+        path.display().to_string(),
+        image,
+        egui::TextureOptions::LINEAR,
+    ))
+}
+
+impl ApplicationHandler for Game {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_some() {
+            return;
+        }
+        let (w, h) = self.args.size;
+        let mut attributes = Window::default_attributes()
+            .with_title("ROView")
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        if self.settings.fullscreen {
+            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(None)));
+        }
+        let window = match event_loop.create_window(attributes) {
+            Ok(w) => Arc::new(w),
+            Err(e) => {
+                return self.fail(
+                    event_loop,
+                    HeadlessError::Render(format!("cannot open a window: {e}")),
+                );
+            }
+        };
+        let size = window.inner_size();
+        match WindowRenderer::new(window.clone(), size.width, size.height) {
+            Ok(mut r) => {
+                r.set_vsync(self.settings.vsync);
+                tracing::info!(
+                    "window {}×{} on {}",
+                    size.width,
+                    size.height,
+                    r.renderer.adapter_name
+                );
+                self.renderer = Some(r);
+            }
+            Err(e) => return self.fail(event_loop, HeadlessError::Render(e.to_string())),
+        }
+        self.egui = Some(EguiLayer::new(&window));
+        self.opened = Some(Instant::now());
+        window.request_redraw();
+        self.window = Some(window);
+        if let Some(path) = self.args.scenario.clone() {
+            match Scenario::load(&path) {
+                Ok(s) => {
+                    self.last_scenario = Some(s);
+                    self.event(ScreenEvent::StartDive, event_loop);
+                }
+                Err(e) => self.fail(event_loop, HeadlessError::Scenario(e)),
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let consumed = match (&mut self.egui, &self.window) {
+            (Some(layer), Some(window)) => layer.on_window_event(window, &event),
+            _ => false,
+        };
+        match event {
+            WindowEvent::CloseRequested => self.quit(event_loop),
+            WindowEvent::Resized(size) => {
+                if let Some(r) = self.renderer.as_mut() {
+                    r.resize(size.width, size.height);
+                }
+            }
+            WindowEvent::Focused(false) => self.input.release_all(),
+            WindowEvent::KeyboardInput { event, .. } => {
+                let typing = self.egui.as_ref().is_some_and(EguiLayer::wants_keyboard);
+                if (consumed && typing) || event.repeat {
+                    return;
+                }
+                let pressed = event.state == ElementState::Pressed;
+                let key = key_of(event.physical_key);
+                self.input_event(InputEvent::Key { key, pressed }, event_loop);
+            }
+            WindowEvent::RedrawRequested => self.frame(event_loop),
+            _ => {}
+        }
+    }
+}

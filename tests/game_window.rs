@@ -1,0 +1,160 @@
+//! The game as a trainee starts it, in a virtual X server: `roview` opens
+//! the launch menu and quits cleanly; `roview --scenario FILE` dives
+//! straight away, renders, and exits 0; the two screenshots, read back from
+//! the window itself, are not blank and differ. Settings are saved on the
+//! way out, and a corrupt settings file is set aside with a warning while
+//! the game starts on defaults.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn xvfb_available() -> bool {
+    Command::new("xvfb-run")
+        .arg("--help")
+        .output()
+        .is_ok_and(|o| o.status.success() || !o.stdout.is_empty() || !o.stderr.is_empty())
+}
+
+/// Runs the game under Xvfb with its config and data in `home`.
+fn game(home: &Path, args: &[&str]) -> Output {
+    Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1024x768x24"])
+        .arg(env!("CARGO_BIN_EXE_roview"))
+        .args(args)
+        .args(["--size", "640x360"])
+        .env("ROVIEW_CONFIG_DIR", home.join("config"))
+        .env("ROVIEW_DATA_DIR", home.join("data"))
+        .env("RUST_LOG", "info")
+        .output()
+        .expect("xvfb-run runs")
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+/// Standard deviation of the luma, 0..255: a blank frame is ~0.
+fn spread(rgba: &[u8]) -> f64 {
+    let luma: Vec<f64> = rgba
+        .chunks_exact(4)
+        .map(|p| 0.3 * p[0] as f64 + 0.59 * p[1] as f64 + 0.11 * p[2] as f64)
+        .collect();
+    let mean = luma.iter().sum::<f64>() / luma.len() as f64;
+    (luma.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luma.len() as f64).sqrt()
+}
+
+fn skip_without_xvfb() -> bool {
+    if xvfb_available() {
+        return false;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "CI must install xvfb for the window test"
+    );
+    eprintln!("skipped: xvfb-run is not installed (apt-get install xvfb)");
+    true
+}
+
+#[test]
+fn the_menu_and_a_dive_start_render_and_quit_cleanly() {
+    if skip_without_xvfb() {
+        return;
+    }
+    let home = tempfile::tempdir().unwrap();
+    let menu_png = home.path().join("menu.png");
+    let o = game(
+        home.path(),
+        &[
+            "--quit-after-s",
+            "3",
+            "--screenshot",
+            menu_png.to_str().unwrap(),
+        ],
+    );
+    let log = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "menu: {log}");
+    assert!(log.contains("first frame after"), "{log}");
+    // Choices persist: the settings were written on the way out.
+    let saved = std::fs::read_to_string(home.path().join("config/settings.toml")).unwrap();
+    assert!(saved.contains("vessel = \"harbour-tug\""), "{saved}");
+
+    let scenario = home.path().join("dive.toml");
+    std::fs::write(
+        &scenario,
+        "duration_s = 600.0\nvessel = \"harbour-tug\"\nvisibility_m = 20.0\n[tether]\nenabled = true\n",
+    )
+    .unwrap();
+    let dive_png = home.path().join("dive.png");
+    let o = game(
+        home.path(),
+        &[
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--quit-after-s",
+            "5",
+            "--screenshot",
+            dive_png.to_str().unwrap(),
+        ],
+    );
+    let log = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "dive: {log}");
+    let frames: u64 = log
+        .split("dive frames: ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or(0);
+    assert!(frames >= 3, "the dive rendered {frames} frames: {log}");
+
+    let (mw, mh, menu) = read_png(&menu_png);
+    let (dw, dh, dive) = read_png(&dive_png);
+    assert_eq!((mw, mh), (640, 360));
+    assert_eq!((dw, dh), (640, 360));
+    assert!(spread(&menu) > 8.0, "menu looks blank: {}", spread(&menu));
+    assert!(spread(&dive) > 8.0, "dive looks blank: {}", spread(&dive));
+    let differing = menu
+        .chunks_exact(4)
+        .zip(dive.chunks_exact(4))
+        .filter(|(a, b)| {
+            (0..3)
+                .map(|c| (a[c] as i32 - b[c] as i32).abs())
+                .sum::<i32>()
+                > 60
+        })
+        .count();
+    assert!(
+        differing > (640 * 360) / 5,
+        "menu and dive look alike: {differing} pixels differ"
+    );
+}
+
+#[test]
+fn a_corrupt_settings_file_is_set_aside_and_defaults_are_used() {
+    if skip_without_xvfb() {
+        return;
+    }
+    let home = tempfile::tempdir().unwrap();
+    let config = home.path().join("config");
+    std::fs::create_dir_all(&config).unwrap();
+    let garbage = "vessel = \"patrol-boat\"\nvisibility_m = = 12\n";
+    std::fs::write(config.join("settings.toml"), garbage).unwrap();
+    let o = game(home.path(), &["--quit-after-s", "2"]);
+    let log = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{log}");
+    assert!(
+        log.contains("settings.toml") && log.contains("line 2"),
+        "{log}"
+    );
+    // The player's file is kept, not lost, and a good one replaces it.
+    assert_eq!(
+        std::fs::read_to_string(config.join("settings.toml.corrupt")).unwrap(),
+        garbage
+    );
+    let fresh = std::fs::read_to_string(config.join("settings.toml")).unwrap();
+    assert!(fresh.contains("visibility_m = 15"), "{fresh}");
+}
