@@ -17,19 +17,8 @@ packages=(pkg-config libudev-dev libasound2-dev mesa-vulkan-drivers libvulkan1
   libx11-6 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon0
   libxkbcommon-x11-0 libwayland-client0)
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ "${#missing[@]}" -gt 0 ]; then
-  if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
-    echo "installing: ${missing[*]}"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
-    apt-get install -y -qq --no-install-recommends "${missing[@]}"
-  else
-    echo "warning: missing system packages (install as root): ${missing[*]}" >&2
-  fi
-fi
+# shellcheck source=scripts/ensure-packages.sh
+. scripts/ensure-packages.sh
+ensure_packages "${packages[@]}"
 
 exec cargo run --release --locked -- "$@"

@@ -14,6 +14,7 @@ mod scene_view;
 mod survey;
 mod vessels_cmd;
 mod view_cmd;
+mod windowing;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -159,29 +159,11 @@ impl ApplicationHandler for App {
         let attributes = Window::default_attributes()
             .with_title(format!("ROView — {}", self.args.scenario.display()))
             .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
-        let window = match event_loop.create_window(attributes) {
-            Ok(w) => Arc::new(w),
-            Err(e) => {
-                return self.fail(
-                    event_loop,
-                    HeadlessError::Render(format!("cannot open a window: {e}")),
-                );
-            }
+        let (window, renderer) = match crate::windowing::open(event_loop, attributes) {
+            Ok(opened) => opened,
+            Err(e) => return self.fail(event_loop, e),
         };
-        let size = window.inner_size();
-        match WindowRenderer::new(window.clone(), size.width, size.height) {
-            Ok(r) => {
-                tracing::info!(
-                    "window {}×{} on {} ({:?})",
-                    size.width,
-                    size.height,
-                    r.renderer.adapter_name,
-                    r.format()
-                );
-                self.renderer = Some(r);
-            }
-            Err(e) => return self.fail(event_loop, HeadlessError::Render(e.to_string())),
-        }
+        self.renderer = Some(renderer);
         self.started = Some(Instant::now());
         window.request_redraw();
         self.window = Some(window);

@@ -12,17 +12,11 @@
 //! name board above the waterline was out of reach of a level camera.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn roview(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_roview"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("roview runs")
-}
+mod common;
+use common::roview;
 
 /// Runs an autopilot dive and returns its results and output folder.
 fn dive(dir: &Path, vessel: &str, visibility_m: f64, strict: bool, duration_s: f64) -> Value {

@@ -4,15 +4,10 @@
 //! exit with code 2 naming file, line and field.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn roview(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_roview"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("roview runs")
-}
+mod common;
+use common::roview;
 
 fn scenario(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
@@ -248,11 +243,34 @@ fn a_corrupt_command_log_is_refused_with_its_line() {
 }
 
 #[test]
-fn no_arguments_prints_the_help() {
-    let o = roview(&[]);
+fn the_help_lists_the_tools_and_the_games_options() {
+    let o = roview(&["--help"]);
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("headless") && out.contains("replay"), "{out}");
+    assert!(
+        out.contains("--scenario") && out.contains("--quit-after-s"),
+        "{out}"
+    );
+}
+
+#[test]
+fn the_game_without_a_display_says_so_and_exits_1() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["--quit-after-s", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env(
+            "ROVIEW_CONFIG_DIR",
+            std::env::temp_dir().join("roview-no-display"),
+        )
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("roview runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("window"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
 }
 
 const TETHERED: &str = r#"

@@ -718,29 +718,12 @@ impl ApplicationHandler for Game {
         if self.settings.fullscreen {
             attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(None)));
         }
-        let window = match event_loop.create_window(attributes) {
-            Ok(w) => Arc::new(w),
-            Err(e) => {
-                return self.fail(
-                    event_loop,
-                    HeadlessError::Render(format!("cannot open a window: {e}")),
-                );
-            }
+        let (window, mut renderer) = match crate::windowing::open(event_loop, attributes) {
+            Ok(opened) => opened,
+            Err(e) => return self.fail(event_loop, e),
         };
-        let size = window.inner_size();
-        match WindowRenderer::new(window.clone(), size.width, size.height) {
-            Ok(mut r) => {
-                r.set_vsync(self.settings.vsync);
-                tracing::info!(
-                    "window {}×{} on {}",
-                    size.width,
-                    size.height,
-                    r.renderer.adapter_name
-                );
-                self.renderer = Some(r);
-            }
-            Err(e) => return self.fail(event_loop, HeadlessError::Render(e.to_string())),
-        }
+        renderer.set_vsync(self.settings.vsync);
+        self.renderer = Some(renderer);
         self.egui = Some(EguiLayer::new(&window));
         self.opened = Some(Instant::now());
         window.request_redraw();
