@@ -6,7 +6,9 @@
 //! and high presets), at 960×540 and 1920×1080, in 15 m and 5 m
 //! visibility. Each figure is the whole offscreen frame on the product's
 //! display path with its readback (what the stream and the snapshots pay);
-//! the GPU's own time from timestamp queries is printed beside it. Issue 5
+//! the GPU's own time from timestamp queries is printed beside it. From the
+//! vehicle on, frames alternate between two vehicle poses (a moving scene).
+//! Issue 5
 //! targets: full configuration at 960×540 ≥ 20 fps (medium) and ≥ 30 fps
 //! (low) on lavapipe; ≥ 144 fps at 1920×1080 (high) on a real GPU.
 
@@ -41,10 +43,11 @@ fn scene(visibility_m: f64) -> RenderScene {
     s
 }
 
-/// The vehicle 2 m ahead of the camera and its umbilical hanging in a
-/// catenary back to the quay, 40 nodes as the tether crate keeps them.
-fn add_vehicle_and_umbilical(s: &mut RenderScene) {
-    let vehicle = s.camera.position + s.camera.forward.normalize() * 2.0;
+/// The vehicle 2 m ahead of the camera (moved `offset_m` along x) and its
+/// umbilical hanging in a catenary back to the quay, 40 nodes as the
+/// tether crate keeps them.
+fn add_vehicle_and_umbilical(s: &mut RenderScene, offset_m: f32) {
+    let vehicle = s.camera.position + s.camera.forward.normalize() * 2.0 + Vec3::X * offset_m;
     s.meshes.extend(vehicle_meshes(vehicle, Quat::IDENTITY));
     let quay = Vec3::new(-25.0, 1.0, 25.0);
     let nodes: Vec<Vec3> = (0..=40)
@@ -76,10 +79,22 @@ fn bench(c: &mut Criterion) {
             // The paper's cumulative configurations, as far as they exist.
             let mut s = scene(visibility);
             s.surface = false;
-            let mut run = |label: &str, s: &RenderScene| {
+            // A moving scene alternates two frames whose vehicle and
+            // umbilical differ by a centimetre, as a running sim's do: on
+            // llvmpipe re-rendering an unchanged frame can be much cheaper
+            // than drawing the next one, and the products pay the latter.
+            let mut run = |label: &str, s: &RenderScene, next: Option<&RenderScene>| {
                 let name = format!("{w}x{h}/V{visibility}/{label}");
                 group.bench_function(&name, |b| {
-                    b.iter(|| renderer.render_display(black_box(s), w, h).map(|f| f.width));
+                    let mut k = 0u64;
+                    b.iter(|| {
+                        k += 1;
+                        let frame = match next {
+                            Some(n) if k.is_multiple_of(2) => n,
+                            _ => s,
+                        };
+                        renderer.render_display(black_box(frame), w, h).map(|f| f.width)
+                    });
                     // The GPU's own time for the passes (timestamp queries),
                     // where the adapter has them: the median of a few frames.
                     let mut gpu: Vec<_> = (0..5)
@@ -95,25 +110,30 @@ fn bench(c: &mut Criterion) {
                     }
                 });
             };
-            run("1_baseline_scene_through_medium", &s);
+            run("1_baseline_scene_through_medium", &s, None);
             s.surface = true;
-            run("2_plus_surface", &s);
+            run("2_plus_surface", &s, None);
             s.snow = true;
-            run("3_plus_marine_snow", &s);
+            run("3_plus_marine_snow", &s, None);
             s.post = true;
-            run("4_plus_post", &s);
+            run("4_plus_post", &s, None);
             let (eye, fwd) = (s.camera.position, s.camera.forward);
             s.mount_lamp_rig(eye, fwd);
             s.beams = false;
-            run("5_plus_lamps_and_shadows", &s);
-            add_vehicle_and_umbilical(&mut s);
-            run("6_plus_vehicle_and_umbilical", &s);
+            run("5_plus_lamps_and_shadows", &s, None);
+            let mut moved = s.clone();
+            add_vehicle_and_umbilical(&mut s, 0.0);
+            add_vehicle_and_umbilical(&mut moved, 0.01);
+            run("6_plus_vehicle_and_umbilical", &s, Some(&moved));
             s.beams = true;
-            run("7_full_beams_medium", &s);
+            moved.beams = true;
+            run("7_full_beams_medium", &s, Some(&moved));
             s.quality = Quality::Low;
-            run("8_full_low_preset", &s);
+            moved.quality = Quality::Low;
+            run("8_full_low_preset", &s, Some(&moved));
             s.quality = Quality::High;
-            run("9_full_high_preset", &s);
+            moved.quality = Quality::High;
+            run("9_full_high_preset", &s, Some(&moved));
         }
     }
     group.finish();

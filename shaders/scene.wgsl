@@ -38,11 +38,17 @@ override LIT: bool = true;
 // does no filtering: a hard edge); r = 1: four bilinear comparisons at
 // half-texel diagonals, a 3×3 tent; r = 2: nine at one-texel spacing, a
 // 5×5 tent (Bavoil 2008, fewer taps for the same kernel with hardware PCF).
-fn side_visibility(i: u32, p: vec3<f32>, r: i32) -> f32 {
+// How much of side lamp i's cone reaches p, ignoring shadows.
+fn side_cone(i: u32, p: vec3<f32>) -> f32 {
     let lamp = lamps.side[i];
     if (lamp.position.w <= 0.0) { return 0.0; }
     let to_p = normalize(p - lamp.position.xyz);
-    let cone = smoothstep(lamp.axis.w, lamp.axis.w + 0.05, dot(to_p, lamp.axis.xyz));
+    return smoothstep(lamp.axis.w, lamp.axis.w + 0.05, dot(to_p, lamp.axis.xyz));
+}
+
+fn side_visibility(i: u32, p: vec3<f32>, r: i32) -> f32 {
+    let lamp = lamps.side[i];
+    let cone = side_cone(i, p);
     if (cone <= 0.0) { return 0.0; }
     if (lamps.quality.w < 0.5) { return cone; }
     let clip = lamp.view_proj * vec4<f32>(p, 1.0);
@@ -300,10 +306,15 @@ fn fs_main(v: VertexOut) -> FragmentOut {
 
 // In turbid water the beams show: single scattering of each lamp's light
 // along the view ray inside its cone (isotropic phase 1/4π), attenuated
-// out to the sample and back to the camera, over the first 20 m. The
-// shadow maps are sampled with one bilinear tap per step: the march
-// itself averages along the ray.
-fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
+// out to the sample and back to the camera, over the first 20 m. Shadowed
+// (fs_beams_shadowed, the high preset) the side lamps' shadow maps are
+// sampled with one bilinear tap per step, so obstacles cast shafts: the
+// march itself averages along the ray. Unshadowed (fs_beams, medium) the
+// side beams fill their cones: on llvmpipe the shadow lookups in this
+// march cost ~10x the rest of a moving frame (3 fps against 35 fps at
+// 640x360), even in a branch not taken, hence two entry points and a
+// constant argument the driver folds away.
+fn beams(view_dir: vec3<f32>, range: f32, shadowed: bool) -> vec3<f32> {
     let steps = u32(lamps.quality.x);
     if (steps == 0u || frame.diffuse.w < 0.5) {
         return vec3<f32>(0.0);
@@ -324,7 +335,13 @@ fn beams(view_dir: vec3<f32>, range: f32) -> vec3<f32> {
         var source = frame.lamp_position.w * flood_cone * exp(-frame.attenuation.rgb * df) / max(df * df, 0.25);
         for (var i = 0u; i < 2u; i = i + 1u) {
             let ds = length(lamps.side[i].position.xyz - p);
-            source += lamps.side[i].position.w * side_visibility(i, p, 0) * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.25);
+            var vis = 0.0;
+            if (shadowed) {
+                vis = side_visibility(i, p, 0);
+            } else {
+                vis = side_cone(i, p);
+            }
+            source += lamps.side[i].position.w * vis * exp(-frame.attenuation.rgb * ds) / max(ds * ds, 0.25);
         }
         beam += b * source * (1.0 / 12.566) * exp(-frame.attenuation.rgb * t) * dt;
     }
@@ -362,8 +379,7 @@ fn fs_backdrop(@builtin(position) frag: vec4<f32>) -> FragmentOut {
 @group(2) @binding(1) var beam_map: texture_2d<f32>;
 @group(2) @binding(2) var beam_sampler: sampler;
 
-@fragment
-fn fs_beams(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+fn beam_at(frag: vec4<f32>, shadowed: bool) -> vec4<f32> {
     // lamps.scattering.w: the beam target's divisor of the full size.
     let full = frag.xy * lamps.scattering.w;
     let size = vec2<f32>(frame.fouling.z, frame.fouling.w);
@@ -373,7 +389,18 @@ fn fs_beams(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let ndc = vec2<f32>(full.x / size.x * 2.0 - 1.0, 1.0 - full.y / size.y * 2.0);
     let far = frame.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
     let dir = normalize(far.xyz / far.w - frame.camera.xyz);
-    return vec4<f32>(beams(-dir, range), 0.0);
+    return vec4<f32>(beams(-dir, range, shadowed), 0.0);
+}
+
+@fragment
+fn fs_beams(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return beam_at(frag, false);
+}
+
+// The beams with the side lamps' shadows in the water (high preset).
+@fragment
+fn fs_beams_shadowed(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return beam_at(frag, true);
 }
 
 @fragment

@@ -387,7 +387,10 @@ impl Renderer {
         // radiance.
         let beams_in_post = beams && !matches!(post, PostTo::Nowhere) && !linear_readback;
         if beams {
-            self.beam_pass(encoder, targets, &bind, &lamps_bind);
+            // Shadow shafts in the water where the preset filters its
+            // shadows widest (high); see scene.wgsl, beams().
+            let shadowed = scene.shadows && scene.quality.settings().2 >= 2;
+            self.beam_pass(encoder, targets, &bind, &lamps_bind, shadowed);
             if !beams_in_post {
                 self.beam_composite(encoder, targets, &bind, &lamps_bind);
             }
@@ -421,6 +424,7 @@ impl Renderer {
         targets: &Targets,
         frame: &wgpu::BindGroup,
         lamps: &wgpu::BindGroup,
+        shadowed: bool,
     ) {
         let device = &self.device;
         let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -435,7 +439,11 @@ impl Renderer {
                 &targets.beam_view,
                 wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
             ),
-            &self.beam_pipeline,
+            if shadowed {
+                &self.beam_shadowed_pipeline
+            } else {
+                &self.beam_pipeline
+            },
             &[frame, lamps, &inputs],
         );
     }

@@ -212,6 +212,8 @@ pub struct Renderer {
     pub(crate) backdrop_pipeline: wgpu::RenderPipeline,
     pub(crate) unlit_backdrop_pipeline: wgpu::RenderPipeline,
     pub(crate) beam_pipeline: wgpu::RenderPipeline,
+    /// The beams with shadow lookups in the march (high preset).
+    pub(crate) beam_shadowed_pipeline: wgpu::RenderPipeline,
     pub(crate) beam_in_layout: wgpu::BindGroupLayout,
     pub(crate) composite_pipeline: wgpu::RenderPipeline,
     pub(crate) composite_layout: wgpu::BindGroupLayout,
@@ -576,6 +578,12 @@ impl Renderer {
             })
         };
         let beam_pipeline = fullscreen("beams", &beam_in_layout, "fs_beams", BEAM_FORMAT.into());
+        let beam_shadowed_pipeline = fullscreen(
+            "shadowed beams",
+            &beam_in_layout,
+            "fs_beams_shadowed",
+            BEAM_FORMAT.into(),
+        );
         let composite_pipeline = fullscreen(
             "beam composite",
             &composite_layout,
@@ -607,6 +615,7 @@ impl Renderer {
         Self {
             prepass_pipeline,
             beam_pipeline,
+            beam_shadowed_pipeline,
             beam_in_layout,
             composite_pipeline,
             composite_layout,
