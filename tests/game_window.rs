@@ -111,6 +111,29 @@ fn the_menu_and_a_dive_start_render_and_quit_cleanly() {
         .unwrap_or(0);
     assert!(frames >= 3, "the dive rendered {frames} frames: {log}");
 
+    // The dive was kept in the data folder, and its command log replays.
+    let dives: Vec<_> = std::fs::read_dir(home.path().join("data/dives"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    assert_eq!(dives.len(), 1, "{dives:?}");
+    let results = std::fs::read_to_string(dives[0].join("results.json")).unwrap();
+    assert!(results.contains("\"mission\""), "{results}");
+    let replay = home.path().join("replay");
+    let o = Command::new(env!("CARGO_BIN_EXE_roview"))
+        .args(["replay", "--log"])
+        .arg(dives[0].join("inputs.log"))
+        .arg("--out")
+        .arg(&replay)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = std::fs::read_to_string(replay.join("telemetry.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(rows > 240, "the dive replayed only {rows} rows");
+
     let (mw, mh, menu) = read_png(&menu_png);
     let (dw, dh, dive) = read_png(&dive_png);
     assert_eq!((mw, mh), (640, 360));

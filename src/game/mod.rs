@@ -237,6 +237,13 @@ impl Game {
 
     fn quit(&mut self, event_loop: &ActiveEventLoop) {
         self.save_settings();
+        // A dive cut short by quitting is kept too: its results so far and
+        // the commands that replay it.
+        if let Some(dive) = self.dive.as_ref().filter(|d| !d.is_over())
+            && let Err(e) = dive.save()
+        {
+            tracing::warn!("cannot save the dive: {e}");
+        }
         self.quitting = true;
         event_loop.exit();
     }
