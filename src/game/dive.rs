@@ -293,3 +293,90 @@ fn io(path: &Path, what: &str) -> impl FnOnce(std::io::Error) -> HeadlessError {
     let context = format!("cannot {what} {}", path.display());
     move |source| HeadlessError::Io { context, source }
 }
+
+#[cfg(test)]
+mod tests {
+    use roview_game::{InputEvent, InputMapper, Key};
+
+    use super::*;
+
+    fn dive() -> Dive {
+        let scenario = Scenario::parse(
+            "duration_s = 60.0\nvessel = \"patrol-boat\"\nvisibility_m = 20.0\n",
+            "test.toml",
+        )
+        .unwrap();
+        Dive::start(scenario, None).unwrap()
+    }
+
+    /// The pilot's sticks are ignored until the deploy sequence hands over
+    /// control, then become the commands; the camera goes to the pilot's
+    /// view at hand-over; the recorded commands replay the dive exactly.
+    #[test]
+    fn sticks_fly_the_vehicle_only_after_deployment_and_the_log_replays() {
+        let mut d = dive();
+        let mut input = InputMapper::new(Default::default());
+        input.handle(&InputEvent::Key {
+            key: Key::W,
+            pressed: true,
+        });
+        assert_eq!(d.camera, CameraKind::Chase);
+        // Frames of 1/30 s through the 6 s deploy sequence.
+        let mut t = 0.0;
+        while !d.deploy.pilot_enabled() {
+            d.advance(1.0 / 30.0, &input, None).unwrap();
+            t += 1.0 / 30.0;
+            assert!(t < 10.0, "control never handed over");
+        }
+        let deployed_u = d.sim.vehicle_state().nu[0];
+        assert!(
+            deployed_u.abs() < 0.05,
+            "surged while deploying: {deployed_u}"
+        );
+        for _ in 0..90 {
+            d.advance(1.0 / 30.0, &input, None).unwrap();
+        }
+        assert_eq!(d.camera, CameraKind::Fpv);
+        let u = d.sim.vehicle_state().nu[0];
+        assert!(u > 0.8, "full surge for 3 s reached only {u} m/s");
+        // The shutter is one step's command.
+        d.press_shutter();
+        d.advance(1.0 / 30.0, &input, None).unwrap();
+        let shots = d.log.commands.iter().filter(|(_, c)| c.capture).count();
+        assert_eq!(shots, 1);
+        // Replaying the recorded commands reaches the same state, bit for bit.
+        let replayed = roview_sim::simulate(&d.log, d.log.steps).unwrap();
+        assert_eq!(
+            replayed.vehicle_state().position_m,
+            d.sim.vehicle_state().position_m
+        );
+    }
+
+    /// A frame after a long stall catches up at most 250 ms of sim time,
+    /// and the drawn vehicle lies between the last two steps' states.
+    #[test]
+    fn a_stalled_frame_catches_up_at_most_a_quarter_second() {
+        let mut d = dive();
+        let mut input = InputMapper::new(Default::default());
+        d.advance(5.0, &input, None).unwrap();
+        let t = d.sim.time_s();
+        assert!(t <= MAX_CATCH_UP_S + 1e-9 && t > 0.2, "{t}");
+        input.handle(&InputEvent::Key {
+            key: Key::W,
+            pressed: true,
+        });
+        while !d.deploy.pilot_enabled() || d.sim.vehicle_state().nu[0] < 0.5 {
+            d.advance(1.0 / 30.0, &input, None).unwrap();
+        }
+        // Three quarters of a step left over: drawn three quarters of the
+        // way from the previous state to the current one.
+        let dt = d.sim.dt_s();
+        d.accumulator_s = 0.0;
+        d.advance(1.75 * dt, &input, None).unwrap();
+        let shown = d.shown_state().position_m;
+        let (a, b) = (d.previous.position_m, d.sim.vehicle_state().position_m);
+        assert!((b - a).length() > 1e-4);
+        let expected = a.lerp(b, 0.75);
+        assert!((shown - expected).length() < 1e-9, "{shown} vs {expected}");
+    }
+}
