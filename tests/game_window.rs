@@ -82,6 +82,10 @@ fn the_menu_and_a_dive_start_render_and_quit_cleanly() {
     // Choices persist: the settings were written on the way out.
     let saved = std::fs::read_to_string(home.path().join("config/settings.toml")).unwrap();
     assert!(saved.contains("vessel = \"harbour-tug\""), "{saved}");
+    // On a software rasteriser the first run starts at the low preset.
+    if log.contains("software renderer") {
+        assert!(saved.contains("quality = \"low\""), "{saved}");
+    }
 
     let scenario = home.path().join("dive.toml");
     std::fs::write(

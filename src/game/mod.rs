@@ -75,6 +75,8 @@ struct FlyOver {
 struct Game {
     args: GameArgs,
     settings: Settings,
+    /// No settings file yet: the first run picks defaults for the machine.
+    first_run: bool,
     store: Option<SettingsStore>,
     dives: Option<DiveDirs>,
     vessels: Vec<(String, String)>,
@@ -111,6 +113,7 @@ pub fn run(args: GameArgs) -> Result<(), HeadlessError> {
         .map(|d| DiveDirs::at(PathBuf::from(d).join("dives")))
         .or_else(DiveDirs::default_location);
     let mut cue = None;
+    let first_run = store.as_ref().is_none_or(|s| !s.path().exists());
     let settings = match &store {
         Some(store) => {
             let loaded = store.load();
@@ -159,6 +162,7 @@ pub fn run(args: GameArgs) -> Result<(), HeadlessError> {
     let mut game = Game {
         args,
         settings,
+        first_run,
         store,
         dives,
         vessels,
@@ -729,6 +733,14 @@ impl ApplicationHandler for Game {
             Ok(opened) => opened,
             Err(e) => return self.fail(event_loop, e),
         };
+        if self.first_run && renderer.renderer.software {
+            // A machine without a GPU driver: start where it runs smoothly.
+            tracing::info!(
+                "software renderer ({}): starting at the low preset (Settings changes it)",
+                renderer.renderer.adapter_name
+            );
+            self.settings.quality = VideoQuality::Low;
+        }
         renderer.set_vsync(self.settings.vsync);
         self.renderer = Some(renderer);
         self.egui = Some(EguiLayer::new(&window));

@@ -236,6 +236,9 @@ pub struct Renderer {
     pub(crate) timestamps: Option<Timestamps>,
     /// The adapter's name, for reports ("llvmpipe" on lavapipe).
     pub adapter_name: String,
+    /// Whether the adapter is a software rasteriser (lavapipe): products
+    /// pick lighter defaults there.
+    pub software: bool,
     /// When the shaders in the source tree were last loaded (debug reload).
     shaders_loaded_at: Option<std::time::SystemTime>,
 }
@@ -265,7 +268,9 @@ impl Renderer {
     /// can present to its surface). Asks for timestamp queries where the
     /// adapter has them, for the GPU times the benches report.
     pub fn from_adapter(adapter: &wgpu::Adapter) -> Result<Self, RenderError> {
-        let adapter_name = adapter.get_info().name;
+        let info = adapter.get_info();
+        let adapter_name = info.name;
+        let software = info.device_type == wgpu::DeviceType::Cpu;
         let required_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("roview"),
@@ -273,12 +278,9 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        Ok(Self::build(
-            device,
-            queue,
-            adapter_name,
-            &ShaderSources::embedded(),
-        ))
+        let mut renderer = Self::build(device, queue, adapter_name, &ShaderSources::embedded());
+        renderer.software = software;
+        Ok(renderer)
     }
 
     /// Builds every layout and pipeline on a device from shader sources.
@@ -642,6 +644,7 @@ impl Renderer {
             shadow_sampler,
             hard_shadow_sampler,
             adapter_name,
+            software: false,
             shaders_loaded_at: None,
         }
     }
@@ -933,9 +936,10 @@ impl Renderer {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(e.to_string());
         }
-        let stamp = self.shaders_loaded_at;
+        let (stamp, software) = (self.shaders_loaded_at, self.software);
         *self = candidate;
         self.shaders_loaded_at = stamp;
+        self.software = software;
         Ok(())
     }
 
