@@ -1,6 +1,9 @@
 //! The photo-survey of a run with a vessel: the mission over the harbour's
-//! inspection points, fed the pilot camera whenever the shutter is held.
-//! It reads the sim and never writes to it.
+//! inspection points, fed the pilot camera whenever the shutter is held,
+//! the reticle's lock for the HUD, and (with `[mission] autopilot`) the
+//! survey autopilot, whose stick commands go to the sim as inputs like a
+//! pilot's. It reads the sim and never writes to it; the gallery renders
+//! HUD-free snapshots of each capture.
 
 use std::path::PathBuf;
 
