@@ -583,6 +583,7 @@ fn plain(material: u32, world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
         case 6u: { out.albedo = vec3<f32>(0.78, 0.78, 0.75) * (1.0 + 0.3 * grain); out.roughness = 0.5; } // white paint
         case 7u: { out.albedo = vec3<f32>(0.03, 0.03, 0.035) * (1.0 + grain); out.roughness = 0.55; }  // black HDPE
         case 8u: { out.albedo = vec3<f32>(0.75, 0.55, 0.05) * (1.0 + 0.3 * grain); out.roughness = 0.55; } // safety yellow
+        case 15u: { out.albedo = vec3<f32>(0.035, 0.035, 0.035) * (1.0 + 0.3 * grain); out.roughness = 0.5; } // black paint
         case 11u: { out.albedo = vec3<f32>(0.03, 0.035, 0.04); out.roughness = 0.08; }               // glass
         case 12u: { out.albedo = vec3<f32>(0.55, 0.56, 0.58) * (1.0 + 0.3 * grain); out.roughness = 0.35; } // aluminium
         case 13u: { out.albedo = vec3<f32>(0.06, 0.07, 0.08); out.roughness = 0.05; }               // acrylic

@@ -3,9 +3,10 @@
 
 use std::sync::Arc;
 
-use glam::{Mat3, Quat, Vec3};
+use glam::Vec3;
 use roview_vessel::{Category, Harbour, HarbourPart, Mesh};
 
+use crate::lettering::{Plate, Stroke, empty_mesh, lettering, paint};
 use crate::scene::{Material, RenderMesh, box_render_mesh};
 
 fn render_mesh(mesh: &Mesh, material: Material) -> Arc<RenderMesh> {
@@ -40,6 +41,15 @@ pub fn harbour_meshes(harbour: &Harbour) -> Vec<Arc<RenderMesh>> {
             out.push(Arc::new(draft_numerals(&p.mesh, baseline_y)));
             continue;
         }
+        if p.category == Category::Marking && p.name.starts_with("Name ") {
+            let d = &vessel.description;
+            out.push(Arc::new(name_lettering(
+                &p.mesh,
+                &p.name,
+                &d.hull_name,
+                &d.imo,
+            )));
+        }
         let material = match p.category {
             Category::Hull => Material::PaintedSteel,
             Category::Marking => Material::WhitePaint,
@@ -59,41 +69,35 @@ pub fn harbour_meshes(harbour: &Harbour) -> Vec<Arc<RenderMesh>> {
 /// drawn, each bar becomes its numeral in seven strokes of white paint,
 /// 12 mm wide, so a pilot reads the draft at a metre or two.
 fn draft_numerals(bars: &Mesh, baseline_y: f32) -> RenderMesh {
-    let mut out = RenderMesh {
-        positions: Vec::new(),
-        normals: Vec::new(),
-        niche: Vec::new(),
-        triangles: Vec::new(),
-        material: Material::WhitePaint,
-    };
-    // box_mesh's eight corners a box: c ± a0 hx ± a1 hy ± a2 hz.
+    let mut out = empty_mesh(Material::WhitePaint);
     for corners in bars.positions.chunks_exact(8) {
-        let centre = corners.iter().copied().sum::<Vec3>() / 8.0;
-        let across = corners[2] - corners[0];
-        let out_of = (corners[4] - corners[0]).normalize();
-        // Upright and reading left to right for someone facing the plate.
-        let up = across.normalize() * across.y.signum();
-        let right = up.cross(out_of);
-        let (height, thick) = (across.length(), 0.5 * (corners[4] - corners[0]).length());
-        let reading = centre.y - 0.5 * height - baseline_y;
-        let rotation = Quat::from_mat3(&Mat3::from_cols(right, up, out_of));
-        for (x, y, hx, hy, angle) in glyph_strokes(reading, height) {
-            let c = centre + right * x + up * y;
-            let stroke = Quat::from_axis_angle(out_of, angle) * rotation;
-            let b = crate::vehicle_scene::oriented_box(
-                c,
-                Vec3::new(hx, hy, thick),
-                stroke,
-                Material::WhitePaint,
-            );
-            let base = out.positions.len() as u32;
-            out.positions.extend(b.positions);
-            out.normals.extend(b.normals);
-            out.niche.extend(b.niche);
-            out.triangles
-                .extend(b.triangles.iter().map(|t| t.map(|i| i + base)));
-        }
+        // A draft bar is as wide as its numeral; its height the numeral's.
+        let plate = Plate::of_box(corners);
+        let reading = plate.centre.y - 0.5 * plate.height_m - baseline_y;
+        let strokes = glyph_strokes(reading, plate.height_m);
+        paint(&mut out, &plate, &strokes, 0.0, Material::WhitePaint);
     }
+    out
+}
+
+/// A name board's lettering: the hull's name on the bows' boards; on the
+/// transom's the name over the IMO number (the vessel crate's part names
+/// say which board is which). Black dot-matrix capitals 1 mm proud of
+/// the white board.
+fn name_lettering(board: &Mesh, part_name: &str, name: &str, imo: &str) -> RenderMesh {
+    let mut out = empty_mesh(Material::BlackPaint);
+    let Some(corners) = board.positions.get(..8) else {
+        return out;
+    };
+    let plate = Plate::of_box(corners);
+    let transom = part_name.ends_with("(transom)") && !imo.is_empty();
+    let (lines, weights): (&[&str], &[f32]) = if transom {
+        (&[name, imo], &[0.6, 0.4])
+    } else {
+        (&[name], &[1.0])
+    };
+    let strokes = lettering(lines, weights, plate.width_m, plate.height_m);
+    paint(&mut out, &plate, &strokes, 0.001, Material::BlackPaint);
     out
 }
 
@@ -114,7 +118,7 @@ fn draft_glyph(reading_m: f32) -> String {
 /// mark: (x, y, half length, half width, turn in the plate) each, m and
 /// radians. Digits in seven segments (a top, b c right, d bottom, e f
 /// left, g middle), two glyphs side by side for a metre mark.
-fn glyph_strokes(reading_m: f32, height: f32) -> Vec<(f32, f32, f32, f32, f32)> {
+fn glyph_strokes(reading_m: f32, height: f32) -> Vec<Stroke> {
     let glyph = draft_glyph(reading_m);
     let w = 0.6 * height;
     let t = 0.06 * height;

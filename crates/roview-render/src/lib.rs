@@ -26,6 +26,7 @@
 mod capture;
 mod daylight;
 pub mod harbour_scene;
+mod lettering;
 mod passes;
 pub mod renderer;
 mod resources;

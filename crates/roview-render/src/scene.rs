@@ -38,6 +38,8 @@ pub enum Material {
     Acrylic = 13,
     /// A lamp's face, glowing while the lamps are on.
     LampFace = 14,
+    /// Black paint (the lettering of names on their white boards).
+    BlackPaint = 15,
 }
 
 /// The families of surfaces the scene pass compiles a pipeline for each
