@@ -16,6 +16,9 @@ struct Post {
     // exposure factor (how far it can stop down), w: the largest (its
     // gain).
     meter: vec4<f32>,
+    // The camera's dome and link (instructor's faults): x: fog or
+    // fouling on the dome, 0..1; y: 1 while the video is lost.
+    dome: vec4<f32>,
 };
 
 @group(0) @binding(0) var radiance: texture_2d<f32>;
@@ -56,6 +59,27 @@ override BLUR: bool = true;
 // Pipeline constant: whether the exposure is scaled by the auto exposure's
 // factor (fs_meter).
 override AUTO_EXPOSURE: bool = false;
+// Pipeline constant: whether the dome's fog or a lost video is drawn
+// (only while an instructor's fault is on: the taps cost on llvmpipe).
+override DOME: bool = false;
+
+// A fogged or fouled dome: the droplets scatter the image into a wide
+// halo (two rings of taps, out to 8% of the frame's height at full fog)
+// and veil it toward its own brightness, as condensation on a camera
+// port does.
+fn dome_fog(uv: vec2<f32>, sharp: vec3<f32>, amount: f32, aspect: f32) -> vec3<f32> {
+    let r = 0.08 * amount;
+    var halo = vec3<f32>(0.0);
+    for (var k = 0u; k < 8u; k = k + 1u) {
+        let a = f32(k) * 0.7853982;
+        let d = vec2<f32>(cos(a) / aspect, sin(a));
+        halo += load(uv + r * d) + load(uv + 0.45 * r * vec2<f32>(d.y, -d.x));
+    }
+    halo = halo / 16.0;
+    let soft = mix(sharp, halo, min(1.0, 1.5 * amount));
+    let veil = vec3<f32>(dot(soft, vec3<f32>(0.2126, 0.7152, 0.0722)));
+    return mix(soft, veil, 0.45 * amount);
+}
 
 
 fn to_srgb(x: vec3<f32>) -> vec3<f32> {
@@ -68,7 +92,10 @@ fn to_srgb(x: vec3<f32>) -> vec3<f32> {
 fn fs_post(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let size = post.extra.zw;
     let uv = frag.xy / size;
-    let centre = load(uv);
+    var centre = load(uv);
+    if (DOME && post.dome.x > 0.0) {
+        centre = dome_fog(uv, centre, post.dome.x, size.x / size.y);
+    }
     var c = centre;
     // A tent blur over about a source texel: four bilinear taps at
     // half-texel diagonals cover the 3×3 neighbourhood. Only where the
@@ -99,7 +126,12 @@ fn fs_post(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     c *= 1.0 - post.params.w * dot(off, off) * 1.6;
     // Film grain, zero-mean.
     c += (grain_hash(frag.xy, post.extra.x) - 0.5) * post.params.z;
-    let out = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    var out = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    // The link is down: the topside's dark blue "no video" screen, with
+    // the sensor noise of a dead input.
+    if (DOME && post.dome.y > 0.5) {
+        out = vec3<f32>(0.002, 0.004, 0.012) + vec3<f32>(0.002 * grain_hash(frag.xy, post.extra.x + 3.1));
+    }
     if (ENCODE_SRGB) {
         return vec4<f32>(to_srgb(out), 1.0);
     }

@@ -110,8 +110,11 @@ pub fn start_stream(options: &StreamOptions) -> Result<(Arc<Stream>, FeedOptions
         pictures: options.render,
         ..StreamConfig::default()
     })?;
+    // The instructor's faults and clears, checked as the dive reads them.
+    stream.accept_controls(roview_dive::Instruction::check);
     // Scripts (and the tests) read this line for the address.
     println!("streaming at {}", stream.url());
+    println!("instructor's console at {}", stream.console_url());
     let feed = FeedOptions {
         size_px: options.size,
         fps: options.fps,

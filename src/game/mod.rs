@@ -815,9 +815,9 @@ impl Game {
             let nav = d.sensors().row(d.sim().time_s());
             let state = d.sim().vehicle_state();
             hud::HudData {
-                heading_deg: t.heading_deg,
-                // What the sensors say, never the truth: depth from the
-                // pressure sensor, altitude and speed from the DVL's
+                heading_deg: nav.compass_deg.unwrap_or(t.heading_deg),
+                // What the sensors say, never the truth: the compass's
+                // heading, depth from the pressure sensor, altitude and speed from the DVL's
                 // bottom lock, position from the USBL fix.
                 depth_m: nav.depth_sensor_m,
                 altitude_m: nav.dvl_altitude_m,
@@ -832,7 +832,7 @@ impl Game {
                 tilt_deg: t.camera_tilt_deg,
                 mission: d.survey().progress(d.sim().time_s()),
                 dive_s: d.sim().time_s(),
-                stream: (self.stream.as_ref()).map(|(s, o)| (s.url(), s.viewers(), o.fps)),
+                stream: (self.stream.as_ref()).map(|(s, o)| (s.console_url(), s.viewers(), o.fps)),
                 lock: if g.camera == CameraKind::Fpv {
                     d.survey().lock(&state)
                 } else {

@@ -20,12 +20,17 @@ use crate::deploy::DeploySequence;
 use crate::error::DiveError;
 use crate::feed::StreamFeed;
 use crate::gallery::{Gallery, GalleryEntry, Shot};
+use crate::lesson::{DiveEvent, EventKind, Instruction, Lesson, instructions};
 use crate::recorder::Recorder;
 use crate::results::{DiveResults, Outcome};
 use crate::scene_builder::{CameraKind, SceneBuilder};
 use crate::sensors::DiveSensors;
 use crate::sonar_feed::SonarFeed;
 use crate::survey::{SNAPSHOT_HEIGHT_PX, Survey};
+
+/// Events a dive keeps in memory at most (a long dive bumping along a
+/// wall makes many contacts; `events.jsonl` keeps them all).
+pub const MAX_EVENTS_KEPT: usize = 10_000;
 
 /// Where a dive's commands come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,6 +98,8 @@ pub struct DiveEvents {
     pub shutter: bool,
     /// New captures.
     pub captured: Vec<CaptureRecord>,
+    /// New entries of the event list.
+    pub events: Vec<DiveEvent>,
 }
 
 impl DiveEvents {
@@ -102,6 +109,7 @@ impl DiveEvents {
         self.handed_over |= other.handed_over;
         self.shutter |= other.shutter;
         self.captured.extend(other.captured);
+        self.events.extend(other.events);
     }
 }
 
@@ -128,6 +136,8 @@ pub struct Dive {
     ended: Option<Outcome>,
     sim_error: Option<SimError>,
     finished: Option<DiveResults>,
+    lesson: Lesson,
+    events: Vec<DiveEvent>,
 }
 
 impl Dive {
@@ -169,6 +179,8 @@ impl Dive {
             ended: None,
             sim_error: None,
             finished: None,
+            lesson: Lesson::new(&look.faults),
+            events: Vec::new(),
             setup,
             world,
             look,
@@ -218,9 +230,19 @@ impl Dive {
             self.end(Outcome::Completed);
             return Ok(events);
         }
-        let Some(command) = self.next_command(pilot, &mut events) else {
+        if let Some(feed) = self.setup.feed.as_ref() {
+            for i in instructions(feed.stream().take_controls()) {
+                self.lesson.instruct(i);
+            }
+        }
+        let Some(mut command) = self.next_command(pilot, &mut events) else {
             self.end(Outcome::Completed);
             return Ok(events);
+        };
+        let t_s = self.sim.time_s();
+        command.faults = match self.live_control() {
+            true => self.lesson.live_faults(t_s),
+            false => self.lesson.overlaid_faults(&command.faults, t_s),
         };
         let step = self.sim.step_index();
         self.previous = self.sim.vehicle_state();
@@ -242,13 +264,27 @@ impl Dive {
         self.recorder.record(step, command, &row, &navigation)?;
         self.summary.record(self.sim.step_index(), &row);
         self.telemetry = row;
+        let happened = self.lesson.after_step(self.sim.faults(), &row, self.sim.impact_mps());
         if command.capture {
             events.shutter = true;
             events.captured = self.shutter(renderer)?;
         }
+        let captures = events.captured.iter().map(|c| DiveEvent {
+            t_s: row.t_s,
+            what: EventKind::Capture {
+                point: c.name.clone(),
+                score: c.base,
+            },
+        });
+        for e in happened.into_iter().chain(captures.collect::<Vec<_>>()) {
+            self.log_event(&e)?;
+            events.events.push(e);
+        }
         if let Some(feed) = self.setup.feed.as_mut() {
             let progress = self.survey.progress(self.sim.time_s());
             feed.after_step(&self.sim, &row, renderer, &self.builder, progress)?;
+            let survey = &self.survey;
+            feed.plan(&self.sim, &row, || survey.plan_points(), self.look.visibility_m);
         }
         if self.sim.step_index() >= self.world.steps {
             self.end(Outcome::Completed);
@@ -318,6 +354,36 @@ impl Dive {
         Ok(new)
     }
 
+    /// Whether the commands are the dive's own (the pilot's or the
+    /// autopilot's), so it strikes the scenario's faults itself; a log's
+    /// schedule carries them.
+    fn live_control(&self) -> bool {
+        self.autopilot || self.setup.control == Control::Pilot
+    }
+
+    /// An event into the list, `events.jsonl` and the console.
+    fn log_event(&mut self, event: &DiveEvent) -> Result<(), DiveError> {
+        self.recorder.event(event)?;
+        if let Some(feed) = self.setup.feed.as_ref() {
+            feed.stream().publish_event(event);
+        }
+        if self.events.len() < MAX_EVENTS_KEPT {
+            self.events.push(event.clone());
+        }
+        Ok(())
+    }
+
+    /// The instructor's instruction, carried out at the next step.
+    pub fn instruct(&mut self, instruction: Instruction) {
+        self.lesson.instruct(instruction);
+    }
+
+    /// The event list so far (its first [`MAX_EVENTS_KEPT`];
+    /// `events.jsonl` has every one).
+    pub fn events(&self) -> &[DiveEvent] {
+        &self.events
+    }
+
     /// Presses the shutter for the pilot's next step.
     pub fn press_shutter(&mut self) {
         self.shutter_pending = true;
@@ -357,6 +423,15 @@ impl Dive {
         summary.finish();
         self.recorder.finish(summary.steps)?;
         let mission = self.survey.results(self.sim.time_s());
+        let end = DiveEvent {
+            t_s: self.sim.time_s(),
+            what: EventKind::End {
+                outcome: format!("{:?}", self.ended.unwrap_or(Outcome::Ended)).to_lowercase(),
+                grade: mission.as_ref().map(|m| format!("{:?}", m.grade)),
+                score: mission.as_ref().map(|m| m.score),
+            },
+        };
+        self.log_event(&end)?;
         if let Some(feed) = self.setup.feed.as_mut() {
             feed.finish(&self.telemetry, mission.as_ref(), renderer)?;
         }

@@ -16,7 +16,11 @@ use roview_sim::{Sim, Telemetry};
 use roview_stream::{DiveResult, Phase, Stream, TelemetrySnapshot};
 
 use crate::error::DiveError;
+use crate::plan::{Outline, PlanPoint, Track, plan_view};
 use crate::scene_builder::{CameraKind, SceneBuilder};
+
+/// How often the plan view's data is published, Hz.
+pub const PLAN_HZ: f64 = 2.0;
 
 /// The sonar fan's size on the stream, px: a console's side panel.
 pub const SONAR_FAN_PX: (u32, u32) = (400, 225);
@@ -37,6 +41,9 @@ pub struct FeedOptions {
 /// One dive's feed of a stream.
 pub struct StreamFeed {
     stream: Arc<Stream>,
+    track: Track,
+    structures: Option<Arc<Vec<Outline>>>,
+    next_plan_s: f64,
     options: FeedOptions,
     capture: Capture,
     next_frame_s: f64,
@@ -49,6 +56,9 @@ impl StreamFeed {
     pub fn new(stream: Arc<Stream>, options: FeedOptions) -> Self {
         Self {
             stream,
+            track: Track::new(),
+            structures: None,
+            next_plan_s: 0.0,
             options,
             capture: Capture::new(),
             next_frame_s: 0.0,
@@ -101,6 +111,28 @@ impl StreamFeed {
         // Skipped when both readback slots are still busy: the dive goes on.
         self.capture.request(renderer, &scene, w, h, self.tag)?;
         Ok(())
+    }
+
+    /// After each sim step: the track grows, and twice a second the plan
+    /// view's data goes to `/plan` (`points`: the survey's, asked only
+    /// then).
+    pub fn plan(
+        &mut self,
+        sim: &Sim,
+        row: &Telemetry,
+        points: impl FnOnce() -> Vec<PlanPoint>,
+        visibility_m: f64,
+    ) {
+        self.track.add(row);
+        if row.t_s + 1e-9 < self.next_plan_s {
+            return;
+        }
+        self.next_plan_s = row.t_s + 1.0 / PLAN_HZ;
+        let structures = self
+            .structures
+            .get_or_insert_with(|| Arc::new(crate::plan::structures(sim)));
+        let view = plan_view(sim, row, &self.track, structures, points(), visibility_m);
+        self.stream.publish_plan(&view);
     }
 
     /// Hands a sonar ping to the stream's `/sonar.jpg`, as the fan

@@ -7,7 +7,8 @@
 //! as it goes, `telemetry.csv`), the [`SceneBuilder`], the [`Gallery`],
 //! the results (`results.json`, one schema), the vehicle's
 //! [`DiveSensors`] (depth, DVL and USBL always, the imaging sonar when
-//! asked) and an optional [`StreamFeed`]. It is stepped one fixed step at a time
+//! asked), the [`Lesson`] (faults in force, the event list) and an
+//! optional [`StreamFeed`]. It is stepped one fixed step at a time
 //! ([`Dive::step`]) or by a frame of wall time through the one catch-up
 //! loop ([`Dive::advance`], [`FixedStepClock`]). `roview headless`,
 //! `replay`, `render`, `view` and the game all drive it, and keep only
@@ -29,7 +30,9 @@ pub mod dive;
 pub mod error;
 pub mod feed;
 pub mod gallery;
+pub mod lesson;
 pub mod navigation;
+pub mod plan;
 pub mod png_out;
 pub mod recorder;
 pub mod results;
@@ -44,7 +47,9 @@ pub use dive::{Control, Dive, DiveEvents, DiveSetup};
 pub use error::DiveError;
 pub use feed::{FeedOptions, StreamFeed, publish_menu};
 pub use gallery::{Gallery, GalleryEntry};
+pub use lesson::{DiveEvent, EventKind, Instruction, Lesson};
 pub use navigation::{DvlStatus, Navigation, NavigationRow};
+pub use plan::{PlanView, Track};
 pub use png_out::{write_png, write_rgba_png};
 pub use recorder::Recorder;
 pub use results::{DiveResults, MAX_RESULTS_BYTES, Outcome, SavedDive, SavedDiveError, SavedImage};

@@ -58,11 +58,14 @@ pub struct NavigationRow {
     pub dvl_v_mps: Option<f64>,
     /// The DVL's heave velocity over ground (down +), m/s (locked only).
     pub dvl_w_mps: Option<f64>,
+    /// The compass's heading, degrees [0, 360) (the truth's unless it
+    /// drifts).
+    pub compass_deg: Option<f64>,
 }
 
 impl NavigationRow {
     /// The CSV header, in column order.
-    pub const COLUMNS: [&'static str; 10] = [
+    pub const COLUMNS: [&'static str; 11] = [
         "usbl_x_m",
         "usbl_y_m",
         "usbl_z_m",
@@ -73,6 +76,7 @@ impl NavigationRow {
         "dvl_u_mps",
         "dvl_v_mps",
         "dvl_w_mps",
+        "compass_deg",
     ];
 }
 
@@ -94,6 +98,7 @@ pub struct Navigation {
     fix: Option<(UsblFix, f64)>,
     dvl_reading: Option<DvlReading>,
     depth_m: Option<f64>,
+    compass_deg: Option<f64>,
 }
 
 impl Navigation {
@@ -116,6 +121,7 @@ impl Navigation {
             fix: None,
             dvl_reading: None,
             depth_m: None,
+            compass_deg: None,
         }
     }
 
@@ -129,8 +135,15 @@ impl Navigation {
         {
             self.fix = Some((fix, sim.time_s()));
         }
+        let faults = sim.faults();
+        let t_s = sim.time_s();
+        // The compass (the AHRS's heading, every step) and the depth
+        // sensor read the truth plus any drift the instructor set.
+        let (_, _, psi) = state.euler_rad();
+        let compass_error_rad = faults.compass_drift.map_or(0.0, |d| d.at(t_s));
+        self.compass_deg = Some(roview_sim::frames::heading_deg_from_yaw(psi + compass_error_rad));
         if step.is_multiple_of(self.depth_every_steps) {
-            let depth_m = -state.position_m.y;
+            let depth_m = -state.position_m.y + faults.depth_drift.map_or(0.0, |d| d.at(t_s));
             self.depth_m = Some(self.depth.read(depth_m, self.seed ^ DEPTH_SEED_KEY, step));
         }
         if step.is_multiple_of(self.dvl_every_steps) {
@@ -190,6 +203,7 @@ impl Navigation {
             dvl_u_mps: locked.map(|l| l.velocity_body_mps.x),
             dvl_v_mps: locked.map(|l| l.velocity_body_mps.y),
             dvl_w_mps: locked.map(|l| l.velocity_body_mps.z),
+            compass_deg: self.compass_deg,
         }
     }
 }

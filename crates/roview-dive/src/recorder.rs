@@ -1,7 +1,8 @@
 //! The dive's record on disk: `inputs.log` (every command change, written
 //! as it happens, so a killed run keeps what it had) and, when asked,
 //! `telemetry.csv` (one row per fixed step: the sim's truth, then what
-//! the sensors read, side by side).
+//! the sensors read, side by side), and `events.jsonl` (the console's
+//! event list, a JSON object a line, flushed as each comes).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -20,6 +21,7 @@ pub struct Recorder {
     log: Option<(PathBuf, BufWriter<File>)>,
     written: usize,
     csv: Option<(PathBuf, csv::Writer<BufWriter<File>>)>,
+    events: Option<(PathBuf, File)>,
 }
 
 impl Recorder {
@@ -32,6 +34,7 @@ impl Recorder {
             log: None,
             written: 0,
             csv: None,
+            events: None,
         }
     }
 
@@ -49,6 +52,9 @@ impl Recorder {
             .write_header(&mut log)
             .map_err(DiveError::write(&log_path))?;
         record.log = Some((log_path, log));
+        let events_path = dir.join("events.jsonl");
+        let events = File::create(&events_path).map_err(DiveError::write(&events_path))?;
+        record.events = Some((events_path, events));
         if telemetry {
             let path = dir.join("telemetry.csv");
             let file = File::create(&path).map_err(DiveError::write(&path))?;
@@ -81,6 +87,17 @@ impl Recorder {
         if let Some((path, csv)) = self.csv.as_mut() {
             csv.serialize((row, navigation))
                 .map_err(|e| DiveError::write(path)(e.into()))?;
+        }
+        Ok(())
+    }
+
+    /// Appends an event to `events.jsonl`, written through at once (an
+    /// event is rare; a killed run keeps every one).
+    pub fn event(&mut self, event: &crate::lesson::DiveEvent) -> Result<(), DiveError> {
+        if let Some((path, file)) = self.events.as_mut() {
+            let mut line = serde_json::to_vec(event).map_err(|e| DiveError::write(path)(e.into()))?;
+            line.push(b'\n');
+            file.write_all(&line).map_err(DiveError::write(path))?;
         }
         Ok(())
     }

@@ -128,6 +128,12 @@ impl SceneBuilder {
         scene.shadows = self.shadows;
         scene.quality = self.quality;
         scene.current_mps = sim.config().ocean.current.velocity_mps(0.0).as_vec3();
+        // The vehicle's camera shows what its dome and link suffer.
+        if camera == CameraKind::Fpv && view == View::Final {
+            let faults = sim.faults();
+            scene.dome_fog = faults.camera_fog as f32;
+            scene.video_lost = faults.video_down(sim.time_s());
+        }
         scene.fouling_lof = self.fouling_lof;
         scene.view = view;
         // One auto exposure state per camera (the renderer keeps them).

@@ -192,6 +192,26 @@ impl Survey {
         new
     }
 
+    /// The points for the instructor's plan, with whether each is
+    /// photographed (none without a vessel).
+    pub fn plan_points(&self) -> Vec<crate::plan::PlanPoint> {
+        let Some((mission, _)) = &self.mission else {
+            return Vec::new();
+        };
+        mission
+            .points()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| crate::plan::PlanPoint {
+                name: p.name.clone(),
+                east_m: p.position_m.x as f64,
+                north_m: -p.position_m.z as f64,
+                depth_m: -p.position_m.y as f64,
+                captured: mission.is_captured(i),
+            })
+            .collect()
+    }
+
     /// Whether the mission is over (every point captured).
     pub fn is_over(&self) -> bool {
         self.mission.as_ref().is_some_and(|(m, _)| m.is_over())

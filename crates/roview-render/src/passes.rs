@@ -140,6 +140,7 @@ impl FrameVariants {
                 format,
                 blur,
                 auto_exposure: auto_exposure.is_some(),
+                dome: scene.dome_fog > 0.0 || scene.video_lost,
             }),
             auto_exposure,
             mask: scene.view == View::FoulingMask,
@@ -713,6 +714,12 @@ impl Renderer {
                 AUTO_EXPOSURE_KEY,
                 AUTO_EXPOSURE_MIN_FACTOR,
                 AUTO_EXPOSURE_MAX_FACTOR,
+            ],
+            dome: [
+                scene.dome_fog.clamp(0.0, 1.0),
+                if scene.video_lost { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
             ],
         };
         self.queue

@@ -51,6 +51,7 @@ pub(crate) struct PostUniform {
     pub params: [f32; 4],
     pub extra: [f32; 4],
     pub meter: [f32; 4],
+    pub dome: [f32; 4],
 }
 
 /// The auto exposure (post.wgsl, `fs_meter`): the mean display brightness
@@ -977,6 +978,7 @@ impl Renderer {
                 format,
                 blur,
                 auto_exposure,
+                dome,
             } => fullscreen_pipeline(
                 &self.device,
                 ("post", &self.post_pipeline_layout),
@@ -985,6 +987,7 @@ impl Renderer {
                     ("ENCODE_SRGB", flag(!format.is_srgb())),
                     ("BLUR", flag(blur)),
                     ("AUTO_EXPOSURE", flag(auto_exposure)),
+                    ("DOME", flag(dome)),
                 ],
                 format.into(),
             ),

@@ -115,6 +115,8 @@ pub(crate) enum PipelineKey {
         format: wgpu::TextureFormat,
         blur: bool,
         auto_exposure: bool,
+        /// The dome's fog or the lost video (`DOME`).
+        dome: bool,
     },
     /// The open-water backdrop, with the water volume (`WATER`) or not.
     Backdrop { water: bool },

@@ -333,6 +333,12 @@ pub struct RenderScene {
     pub fouling_lof: u8,
     /// Which view.
     pub view: View,
+    /// The camera dome's fog or fouling, 0..1: a blur and a veil over the
+    /// picture (an instructor's fault).
+    pub dome_fog: f32,
+    /// The video link is down: the picture is the topside's "no video"
+    /// screen (an instructor's fault).
+    pub video_lost: bool,
 }
 
 impl RenderScene {
@@ -364,6 +370,8 @@ impl RenderScene {
             quality: Quality::Medium,
             fouling_lof: 0,
             view: View::Final,
+            dome_fog: 0.0,
+            video_lost: false,
         }
     }
 }

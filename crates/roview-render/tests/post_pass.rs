@@ -51,3 +51,66 @@ fn post_vignettes_grains_and_is_repeatable() {
     let c = r.render(&scene, w, h).unwrap().display.unwrap();
     assert_ne!(c, img, "the grain moves from frame to frame");
 }
+
+/// The camera's faults: a fogged dome blurs and veils the picture (the
+/// steepest edges of white posts against the water fall to under 60%,
+/// the mean brightness stays within a fifth), a lost link shows the dark "no
+/// video" screen whatever is in front of the camera.
+#[test]
+fn a_fogged_dome_softens_the_picture_and_a_lost_link_blanks_it() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (128u32, 72u32);
+    let mut scene = RenderScene::open_water(15.0);
+    scene.post = true;
+    scene.camera.position = glam::Vec3::new(0.0, -3.0, 0.0);
+    scene.meshes = (0..5)
+        .map(|k| {
+            roview_render::box_render_mesh(
+                glam::Vec3::new(-1.6 + 0.8 * k as f32, -3.0, -2.5),
+                glam::Vec3::new(0.15, 0.6, 0.15),
+                roview_render::Material::WhitePaint,
+            )
+        })
+        .collect();
+    let lumas = |s: &RenderScene| -> Vec<f32> {
+        r.render(s, w, h).unwrap().display.unwrap().chunks(4).map(luma).collect()
+    };
+    // Edge sharpness: the steepest step between neighbouring 4×4 blocks
+    // along each row (the blocks average the grain away), averaged over
+    // the rows.
+    let detail = |l: &[f32]| {
+        let (bw, bh) = (w as usize / 4, h as usize / 4);
+        let block = |bx: usize, by: usize| {
+            let mut s = 0.0;
+            for y in 4 * by..4 * by + 4 {
+                for x in 4 * bx..4 * bx + 4 {
+                    s += l[y * w as usize + x];
+                }
+            }
+            s / 16.0
+        };
+        let mut sum = 0.0;
+        for by in 0..bh {
+            sum += (1..bw)
+                .map(|bx| (block(bx, by) - block(bx - 1, by)).abs())
+                .fold(0.0f32, f32::max);
+        }
+        sum / bh as f32
+    };
+    let mean = |l: &[f32]| l.iter().sum::<f32>() / l.len() as f32;
+    let clear = lumas(&scene);
+    scene.dome_fog = 1.0;
+    let fogged = lumas(&scene);
+    assert!(
+        detail(&fogged) < 0.6 * detail(&clear),
+        "detail {} fogged against {} clear",
+        detail(&fogged),
+        detail(&clear)
+    );
+    assert!((mean(&fogged) - mean(&clear)).abs() < 0.2 * mean(&clear));
+    scene.dome_fog = 0.0;
+    scene.video_lost = true;
+    let lost = lumas(&scene);
+    assert!(mean(&lost) < 20.0, "no video: mean luma {}", mean(&lost));
+    assert!(detail(&lost) < 5.0);
+}

@@ -2,6 +2,8 @@
 //! step boundary.
 
 use roview_marine::{Sticks, YawMode};
+
+use crate::fault::FaultState;
 use roview_tether::Reel;
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +41,11 @@ pub struct Command {
     /// what is drawn and what a replay captures all agree.
     #[serde(default, skip_serializing_if = "Lamps::is_on")]
     pub lamps: Lamps,
+    /// The vehicle's faults this step (none on a sound vehicle): the
+    /// instructor's and the scenario's, logged with the rest so a replay
+    /// reproduces the lesson.
+    #[serde(default, skip_serializing_if = "FaultState::is_sound")]
+    pub faults: FaultState,
 }
 
 /// The vehicle's lamps.

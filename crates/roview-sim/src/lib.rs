@@ -21,6 +21,7 @@
 
 pub mod camera_mount;
 pub mod command;
+pub mod fault;
 pub mod input_log;
 pub mod obstacle;
 pub mod run;
@@ -33,6 +34,7 @@ pub mod validation;
 
 pub use camera_mount::{CameraMount, CameraMountParameters};
 pub use command::{Command, Lamps};
+pub use fault::{DriftingSensor, Fault, FaultKind, FaultState, ScheduledFault};
 pub use input_log::{InputLog, InputLogError};
 pub use obstacle::ObstacleSpec;
 /// The frame conventions, re-exported from the ocean crate where they live.

@@ -36,11 +36,12 @@ use roview_vessel::{
 };
 
 use crate::command::{Command, Lamps};
+use crate::fault::{Fault, FaultState, ScheduledFault};
 use crate::obstacle::ObstacleSpec;
 use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
 use crate::validation::{
-    ConfigError, MAX_DURATION_S, MAX_INPUTS, MAX_OBSTACLES, MAX_SCENARIO_BYTES, MAX_STEPS,
-    STEP_HZ_RANGE,
+    ConfigError, MAX_DURATION_S, MAX_FAULTS, MAX_INPUTS, MAX_OBSTACLES, MAX_SCENARIO_BYTES,
+    MAX_STEPS, STEP_HZ_RANGE,
 };
 
 /// A scenario file that cannot be used, located in its source (file,
@@ -121,6 +122,8 @@ pub struct Scenario {
     pub seabed_depth_m: f64,
     /// The input schedule.
     pub inputs: Vec<InputPoint>,
+    /// Scripted faults, in time order.
+    pub faults: Vec<ScheduledFault>,
     /// The umbilical, when enabled.
     pub tether: Option<TetherSettings>,
     /// Structure for tether drills.
@@ -158,6 +161,11 @@ pub struct Look {
     /// read); 0 in logs written before logs carried it.
     #[serde(default)]
     pub seed: u64,
+    /// The lesson's scripted faults (`[[fault]]`), in time order: a piloted
+    /// dive strikes them at their time; a scripted run's commands carry
+    /// them already.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<ScheduledFault>,
 }
 
 impl Default for Look {
@@ -171,6 +179,7 @@ impl Default for Look {
             render: RenderSettings::default(),
             mission: MissionSettings::default(),
             seed: 0,
+            faults: Vec::new(),
         }
     }
 }
@@ -242,6 +251,9 @@ struct RawScenario {
     input: Vec<RawInput>,
     #[serde(default)]
     obstacle: Vec<RawObstacle>,
+    /// `[[fault]]` tables: `t_s` and a [`Fault`]'s fields.
+    #[serde(default)]
+    fault: Vec<Spanned<toml::Table>>,
 }
 
 #[derive(Deserialize)]
@@ -643,6 +655,7 @@ impl Scenario {
             }
         };
 
+        let faults = parse_faults(&src, &raw.fault, duration_s)?;
         let mut obstacles = Vec::with_capacity(raw.obstacle.len());
         for o in &raw.obstacle {
             obstacles.push(parse_obstacle(&src, o, seabed_depth_m)?);
@@ -657,6 +670,7 @@ impl Scenario {
             vehicle_profile,
             seabed_depth_m,
             inputs,
+            faults,
             tether,
             obstacles,
             vessel: harbour.as_ref().map(|h| h.vessel.description.clone()),
@@ -709,6 +723,51 @@ impl Scenario {
     /// The inputs as commands at step indices: an input at `t_s` applies
     /// from the first step that starts at or after it.
     pub fn command_schedule(&self) -> Vec<(u64, Command)> {
+        let inputs = self.input_schedule();
+        if self.faults.is_empty() {
+            return inputs;
+        }
+        // Every command from a fault's step on carries the faults struck
+        // so far; a fault between two inputs repeats the input before it.
+        let mut steps: Vec<u64> = inputs.iter().map(|(s, _)| *s).collect();
+        steps.extend(self.faults.iter().map(|f| self.step_at(f.t_s)));
+        steps.sort_unstable();
+        steps.dedup();
+        let (mut input, mut fault) = (0, 0);
+        let mut command = self.first_command();
+        let mut state = FaultState::default();
+        let mut out = Vec::with_capacity(steps.len());
+        for step in steps {
+            while let Some((s, c)) = inputs.get(input)
+                && *s <= step
+            {
+                command = *c;
+                input += 1;
+            }
+            while let Some(f) = self.faults.get(fault)
+                && self.step_at(f.t_s) <= step
+            {
+                state = state.with(&f.fault, step as f64 / self.step_hz);
+                fault += 1;
+            }
+            out.push((
+                step,
+                Command {
+                    faults: state,
+                    ..command
+                },
+            ));
+        }
+        out
+    }
+
+    /// The first step that starts at or after `t_s`.
+    fn step_at(&self, t_s: f64) -> u64 {
+        (t_s * self.step_hz - 1e-9).ceil().max(0.0) as u64
+    }
+
+    /// The `[[input]]` entries as commands.
+    fn input_schedule(&self) -> Vec<(u64, Command)> {
         let mut schedule: Vec<(u64, Command)> = Vec::new();
         // Lamps off from the start: the first step's command says so,
         // whenever the first input comes.
@@ -716,7 +775,7 @@ impl Scenario {
             schedule.push((0, self.first_command()));
         }
         for input in &self.inputs {
-            let step = (input.t_s * self.step_hz - 1e-9).ceil().max(0.0) as u64;
+            let step = self.step_at(input.t_s);
             let command = Command {
                 sticks: input.sticks,
                 thrust_n: input.thrust_n,
@@ -729,6 +788,7 @@ impl Scenario {
                     YawMode::RateOnly
                 },
                 lamps: input.lamps,
+                faults: FaultState::default(),
             };
             match schedule.last_mut() {
                 Some(last) if last.0 == step => last.1 = command,
@@ -758,6 +818,7 @@ impl Scenario {
             render: self.render.clone(),
             mission: self.mission.clone(),
             seed: self.seed,
+            faults: self.faults.clone(),
         }
     }
 
@@ -938,4 +999,43 @@ fn parse_obstacle(
             }
         }
     })
+}
+
+/// The `[[fault]]` tables: each a time `t_s` (0..duration) and a fault's
+/// kind and parameters, checked and sorted by time; errors name the
+/// table's line and what is wrong.
+fn parse_faults(
+    src: &TomlSource,
+    raw: &[Spanned<toml::Table>],
+    duration_s: f64,
+) -> Result<Vec<ScheduledFault>, ScenarioError> {
+    if let Some(extra) = raw.get(MAX_FAULTS) {
+        return Err(src.error(
+            extra,
+            format!("a scenario has at most {MAX_FAULTS} [[fault]] entries"),
+        ));
+    }
+    let mut out = Vec::with_capacity(raw.len());
+    for table in raw {
+        let mut fields = table.get_ref().clone();
+        let t_s = match fields.remove("t_s") {
+            Some(toml::Value::Float(t)) => t,
+            Some(toml::Value::Integer(t)) => t as f64,
+            Some(_) => return Err(src.error(table, "[[fault]] t_s must be a number of seconds")),
+            None => return Err(src.error(table, "[[fault]] needs t_s, the time it strikes")),
+        };
+        if !(t_s.is_finite() && (0.0..=duration_s).contains(&t_s)) {
+            return Err(src.error(
+                table,
+                format!("[[fault]] t_s must be in 0..={duration_s} s, got {t_s}"),
+            ));
+        }
+        let fault = Fault::deserialize(toml::Value::Table(fields))
+            .map_err(|e| e.to_string())
+            .and_then(|f| f.validate().map(|()| f))
+            .map_err(|e| src.error(table, format!("[[fault]] at t_s = {t_s}: {}", e.trim())))?;
+        out.push(ScheduledFault { t_s, fault });
+    }
+    out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    Ok(out)
 }

@@ -3,16 +3,21 @@
 use glam::{DQuat, DVec3, Vec3};
 use nalgebra::{Vector3, Vector6};
 use rapier3d::prelude::*;
-use roview_marine::{Actuator, ModelInput, PilotLaw, PilotObservation, VehicleModel};
+use roview_marine::{
+    Actuator, ModelInput, PerThruster, PilotLaw, PilotObservation, ThrusterAllocation, VehicleModel,
+};
 use roview_ocean::Ocean;
 use roview_ocean::frames::{
-    euler_from_world_rotation, heading_deg_from_yaw, world_from_body_rotation,
+    euler_from_world_rotation, heading_deg_from_yaw, ned_from_world, world_from_body_rotation,
+    world_from_compass,
 };
-use roview_tether::{Obstacles, Tether, Water};
+use roview_ocean::ocean::Current;
+use roview_tether::{Obstacles, Reel, Tether, Water};
 use roview_vessel::{Harbour, Vessel};
 
 use crate::camera_mount::{CameraMount, CameraMountParameters};
 use crate::command::{Command, Lamps};
+use crate::fault::{CurrentGust, FaultState};
 use crate::sim_config::{SEABED_HALF_EXTENT_M, SimConfig};
 use crate::sim_error::SimError;
 use crate::telemetry::Telemetry;
@@ -107,6 +112,39 @@ pub struct Sim {
     camera_mount: CameraMount,
     /// The lamps of the last step's command (on before the first).
     lamps: Lamps,
+    /// The thrusters and their allocation.
+    allocation: ThrusterAllocation,
+    /// What each thruster delivered last step, N.
+    thrust_n: PerThruster,
+    /// The wrench the thrusters delivered last step (the actuator's, less
+    /// what faulty thrusters left out).
+    delivered_tau: Vector6<f64>,
+    /// The last step's faults.
+    faults: FaultState,
+    /// The vehicle's collider, for its contacts.
+    vehicle_collider: ColliderHandle,
+    /// Whether the frame touched structure after the last step.
+    touching: bool,
+    /// A contact that began on the last step: the speed the frame came
+    /// in at along the contact's normal, m/s.
+    impact_mps: Option<f64>,
+}
+
+/// The scenario's ocean with a gust's current added: both currents share
+/// one profile with depth and the bed's layer, so their sum is one current
+/// of the summed surface velocity.
+fn with_gust(ocean: &Ocean, gust: &CurrentGust) -> Ocean {
+    let c = &ocean.current;
+    let v = world_from_compass(gust.toward_deg.to_radians()) * gust.speed_mps
+        + world_from_compass(c.toward_rad) * c.surface_speed_mps;
+    let v_ned = ned_from_world(v);
+    let mut out = ocean.clone();
+    out.current = Current {
+        surface_speed_mps: v.length(),
+        toward_rad: v_ned.y.atan2(v_ned.x),
+        falloff_depth_m: c.falloff_depth_m,
+    };
+    out
 }
 
 impl Sim {
@@ -142,7 +180,7 @@ impl Sim {
         let collider = ColliderBuilder::cuboid(half.x as Real, half.y as Real, half.z as Real)
             .density(0.0)
             .friction(0.3);
-        let (vehicle, _) = world.insert(body, collider);
+        let (vehicle, vehicle_collider) = world.insert(body, collider);
 
         // The seabed (or the harbour round a vessel) and the scenario's
         // structure: each shape is a rapier collider for the vehicle and a
@@ -207,6 +245,7 @@ impl Sim {
 
         let model = VehicleModel::new(config.vehicle.clone());
         let actuator = Actuator::new(&config.vehicle);
+        let config_vehicle = config.vehicle.clone();
         let pilot = PilotLaw::new(config.pilot.clone());
         let dt_s = config.dt_s();
         let mut sim = Self {
@@ -225,6 +264,13 @@ impl Sim {
             tether_load_world_n: DVec3::ZERO,
             camera_mount: CameraMount::new(CameraMountParameters::default()),
             lamps: Lamps::On,
+            allocation: ThrusterAllocation::for_vehicle(&config_vehicle),
+            thrust_n: PerThruster::zeros(),
+            delivered_tau: Vector6::zeros(),
+            faults: FaultState::default(),
+            vehicle_collider,
+            touching: false,
+            impact_mps: None,
         };
         sim.last_submerged_fraction = sim.submerged_fraction(&sim.vehicle_state());
         Ok(sim)
@@ -279,7 +325,17 @@ impl Sim {
 
     /// The applied thruster wrench τ.
     pub fn applied_thrust(&self) -> Vector6<f64> {
-        self.actuator.applied()
+        self.delivered_tau
+    }
+
+    /// The faults the last step ran with.
+    pub fn faults(&self) -> &FaultState {
+        &self.faults
+    }
+
+    /// The thrusters' allocation.
+    pub fn allocation(&self) -> &ThrusterAllocation {
+        &self.allocation
     }
 
     /// The vehicle's current state.
@@ -317,7 +373,12 @@ impl Sim {
         let state = self.vehicle_state();
         let (phi, theta, psi) = state.euler_rad();
         let body_from_world = state.world_from_body.conjugate();
-        let ocean = &self.config.ocean;
+        let faults = command.faults;
+        let gusted = faults
+            .current
+            .filter(|g| t_s < g.until_s)
+            .map(|g| with_gust(&self.config.ocean, &g));
+        let ocean = gusted.as_ref().unwrap_or(&self.config.ocean);
         let half_h = self.config.vehicle.size_m.z * 0.5;
 
         let depth_m = ocean.depth_below_surface_m(state.position_m, t_s);
@@ -355,10 +416,12 @@ impl Sim {
         let tau_c = match command.thrust_n {
             Some(t) => Vector6::from_column_slice(&t),
             None => {
+                // The autopilot holds the compass's heading, drift and all.
+                let compass_error = faults.compass_drift.map_or(0.0, |d| d.at(t_s));
                 let observation = PilotObservation {
                     nu_r,
                     top_depth_m,
-                    heading_rad: psi,
+                    heading_rad: psi + compass_error,
                 };
                 self.pilot.step(
                     &command.sticks,
@@ -371,6 +434,18 @@ impl Sim {
         };
         input.tau = self.actuator.step(&tau_c, dt);
         self.check_finite(input.tau.as_slice(), "thrust")?;
+        // A sound vehicle delivers the actuator's wrench as it is (B B⁺ τ
+        // = τ over the whole envelope, tested in roview-marine; taking it
+        // as is keeps sound runs bit for bit what they were); faulty
+        // thrusters deliver their share of what the allocation asks.
+        if faults.thrusters_sound() {
+            self.thrust_n = self.allocation.allocate(&input.tau);
+        } else {
+            let (f, tau) = self.allocation.deliver(&input.tau, &faults.health());
+            self.thrust_n = f;
+            input.tau = tau;
+        }
+        self.delivered_tau = input.tau;
         // Surge and sway thrust act on the thrusters' line, below the body
         // origin (open-loop wrenches are given about the origin already).
         if command.thrust_n.is_none() {
@@ -453,7 +528,12 @@ impl Sim {
             v_world = tether.constrain_velocity(state.position_m, v_world, &mass_along, dt);
             let next = state.position_m + v_world * dt;
             let water = OceanAt { ocean, bed, t_s };
-            tether.step(dt, next, command.reel, &self.obstacles, &water);
+            let reel = if faults.reel_jammed {
+                Reel::Hold
+            } else {
+                command.reel
+            };
+            tether.step(dt, next, reel, &self.obstacles, &water);
             if !tether.is_finite() {
                 return Err(self.non_finite("tether"));
             }
@@ -464,8 +544,14 @@ impl Sim {
         body.set_linvel(v_world.as_vec3(), true);
         body.set_angvel(w_world.as_vec3(), true);
         self.world.step();
+        self.note_contact(v_world);
         self.camera_mount.step(command.camera_tilt_rad, dt);
-        self.lamps = command.lamps;
+        self.lamps = if faults.lamp_failed {
+            Lamps::Off
+        } else {
+            command.lamps
+        };
+        self.faults = faults;
         self.step_index += 1;
         self.last_submerged_fraction = fraction;
 
@@ -473,6 +559,31 @@ impl Sim {
         let p = after.position_m;
         self.check_finite(&[p.x, p.y, p.z], "pose")?;
         Ok(self.telemetry_of(&after))
+    }
+
+    /// Whether the frame touches structure now, and if the touch began
+    /// this step, the speed it came in at: the velocity handed to the
+    /// solver (before the contact stopped it) along the contact normal.
+    fn note_contact(&mut self, v_world: DVec3) {
+        let normal = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.vehicle_collider)
+            .flat_map(|p| p.manifolds().iter())
+            .find(|m| !m.data.solver_contacts.is_empty())
+            .map(|m| m.data.normal);
+        let touching = normal.is_some();
+        self.impact_mps = match normal {
+            Some(n) if !self.touching => Some(v_world.dot(n.as_dvec3()).abs()),
+            _ => None,
+        };
+        self.touching = touching;
+    }
+
+    /// A contact with structure that began on the last step, with the
+    /// speed the frame hit at, m/s.
+    pub fn impact_mps(&self) -> Option<f64> {
+        self.impact_mps
     }
 
     fn check_finite(&self, values: &[f64], quantity: &'static str) -> Result<(), SimError> {
@@ -504,7 +615,8 @@ impl Sim {
     fn telemetry_of(&self, state: &VehicleState) -> Telemetry {
         let t_s = self.time_s();
         let (phi, theta, psi) = state.euler_rad();
-        let tau = self.actuator.applied();
+        let tau = self.delivered_tau;
+        let f = &self.thrust_n;
         let nu = state.nu;
         Telemetry {
             t_s,
@@ -536,6 +648,14 @@ impl Sim {
             tether_state: self.tether.as_ref().map(|t| t.state()),
             camera_tilt_deg: state.camera_tilt_rad.to_degrees(),
             lamps_on: self.lamps.is_on(),
+            thrust_1_n: f[0],
+            thrust_2_n: f[1],
+            thrust_3_n: f[2],
+            thrust_4_n: f[3],
+            thrust_5_n: f[4],
+            thrust_6_n: f[5],
+            thrust_7_n: f[6],
+            thrust_8_n: f[7],
         }
     }
 }

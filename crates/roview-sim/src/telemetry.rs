@@ -62,13 +62,30 @@ pub struct Telemetry {
     pub tether_state: Option<TetherState>,
     /// The pilot camera's tilt, degrees, + up.
     pub camera_tilt_deg: f64,
-    /// The lamps lit this step (the command's).
+    /// The lamps lit this step (the command's, unless they have failed).
     pub lamps_on: bool,
+    /// Thrust delivered by thruster 1 (front right, horizontal), N; the
+    /// numbering is ArduSub's (`roview_marine::thrusters`).
+    pub thrust_1_n: f64,
+    /// Thruster 2 (front left, horizontal), N.
+    pub thrust_2_n: f64,
+    /// Thruster 3 (rear right, horizontal), N.
+    pub thrust_3_n: f64,
+    /// Thruster 4 (rear left, horizontal), N.
+    pub thrust_4_n: f64,
+    /// Thruster 5 (front right, vertical; + up), N.
+    pub thrust_5_n: f64,
+    /// Thruster 6 (front left, vertical), N.
+    pub thrust_6_n: f64,
+    /// Thruster 7 (rear right, vertical), N.
+    pub thrust_7_n: f64,
+    /// Thruster 8 (rear left, vertical), N.
+    pub thrust_8_n: f64,
 }
 
 impl Telemetry {
     /// The CSV header, in column order.
-    pub const COLUMNS: [&'static str; 26] = [
+    pub const COLUMNS: [&'static str; 34] = [
         "t_s",
         "x_m",
         "y_m",
@@ -95,5 +112,13 @@ impl Telemetry {
         "tether_state",
         "camera_tilt_deg",
         "lamps_on",
+        "thrust_1_n",
+        "thrust_2_n",
+        "thrust_3_n",
+        "thrust_4_n",
+        "thrust_5_n",
+        "thrust_6_n",
+        "thrust_7_n",
+        "thrust_8_n",
     ];
 }

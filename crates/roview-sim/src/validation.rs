@@ -31,6 +31,8 @@ pub const MAX_STEPS: u64 = 8_640_000;
 /// Most `[[input]]` entries in a scenario: 10 000 (a scripted drill has
 /// tens).
 pub const MAX_INPUTS: usize = 10_000;
+/// Most `[[fault]]` entries in a scenario: 256 (a lesson scripts a few).
+pub const MAX_FAULTS: usize = 256;
 /// Most command changes in a replay log: 2 000 000 (a live dive changes
 /// its command at most once a step; two hours at 240 Hz is 1.7 M).
 pub const MAX_LOG_COMMANDS: usize = 2_000_000;

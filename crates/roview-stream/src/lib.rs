@@ -1,6 +1,7 @@
 //! The instructor's stream (paper section 3.4): the pilot's camera as MJPEG
-//! over HTTP, a viewer page, live telemetry as Server-Sent Events, a
-//! snapshot and a health check, served by axum on its own tokio runtime.
+//! over HTTP, the instructor's console page, live telemetry as Server-Sent
+//! Events, a snapshot and a health check, and the console's plan data,
+//! event list and fault controls, served by axum on its own tokio runtime.
 //!
 //! It knows nothing of the sim or the renderer: the caller submits RGBA
 //! (or ready JPEG) frames and telemetry snapshots, which never block it.
@@ -15,7 +16,13 @@
 //! May depend on axum/hyper/tokio (HTTP), jpeg-encoder, serde. Nothing of
 //! ours.
 
+mod console;
 mod server;
+
+pub use console::{
+    CONTROL_BURST, CONTROL_QUEUE, CONTROL_RATE_PER_S, Control, ControlCheck, ControlRoute, EVENTS_KEPT,
+    MAX_CONTROL_BYTES,
+};
 
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -184,6 +191,7 @@ pub(crate) struct Shared {
     pub listeners: Arc<Semaphore>,
     pub token: Option<String>,
     pub config: StreamConfig,
+    pub console: console::Console,
     pub frames_encoded: AtomicU64,
 }
 
@@ -258,6 +266,12 @@ impl Stream {
         }
         let require_token = config.require_token || !config.bind.ip().is_loopback();
         let token = require_token.then(new_token).transpose()?;
+        // Controls need a token on loopback too: the same one when the
+        // stream has one.
+        let control_token = match &token {
+            Some(t) => t.clone(),
+            None => new_token()?,
+        };
         let listener =
             std::net::TcpListener::bind(config.bind).map_err(|source| StreamError::Bind {
                 addr: config.bind,
@@ -277,6 +291,7 @@ impl Stream {
             listeners: Arc::new(Semaphore::new(config.max_clients)),
             token,
             config,
+            console: console::Console::new(control_token),
             frames_encoded: AtomicU64::new(0),
         });
         let (shutdown, stopped) = tokio::sync::oneshot::channel();
@@ -315,6 +330,42 @@ impl Stream {
         match self.token() {
             Some(t) => format!("http://{}/?token={t}", self.addr),
             None => format!("http://{}/", self.addr),
+        }
+    }
+
+    /// The console's URL: the page with the token its controls need
+    /// (on loopback too).
+    pub fn console_url(&self) -> String {
+        format!("http://{}/?token={}", self.addr, self.shared.console.control_token)
+    }
+
+    /// Takes controls from now on, each checked by `check` before it is
+    /// queued (a refusal is the client's 400 and its reason).
+    pub fn accept_controls(&self, check: ControlCheck) {
+        self.shared.console.accept(check);
+    }
+
+    /// The controls that came since the last call, oldest first; never
+    /// blocks.
+    pub fn take_controls(&self) -> Vec<Control> {
+        self.shared.console.take()
+    }
+
+    /// Publishes what the console's plan view draws (`GET /plan`).
+    pub fn publish_plan(&self, plan: &impl Serialize) {
+        match serde_json::to_string(plan) {
+            Ok(json) => {
+                self.shared.console.plan.send_replace(Some(Arc::new(json)));
+            }
+            Err(e) => tracing::warn!("plan not published: {e}"),
+        }
+    }
+
+    /// Appends an event to the console's list (`GET /events`).
+    pub fn publish_event(&self, event: &impl Serialize) {
+        match serde_json::to_string(event) {
+            Ok(json) => self.shared.console.event(json),
+            Err(e) => tracing::warn!("event not published: {e}"),
         }
     }
 

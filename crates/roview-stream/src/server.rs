@@ -17,7 +17,8 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
-use axum::routing::get;
+use axum::extract::DefaultBodyLimit;
+use axum::routing::{get, post};
 use bytes::Bytes;
 use futures_util::stream::{self, Stream, StreamExt};
 use serde::Deserialize;
@@ -271,6 +272,17 @@ fn router(shared: Arc<Shared>) -> Router {
         .route("/sonar.jpg", get(sonar))
         .route("/telemetry", get(telemetry))
         .route("/health", get(health))
+        .route("/plan", get(plan))
+        .route("/events", get(events))
+        .route(
+            "/control/fault",
+            post(|s, h, b| control(s, h, b, crate::ControlRoute::Fault)),
+        )
+        .route(
+            "/control/clear",
+            post(|s, h, b| control(s, h, b, crate::ControlRoute::Clear)),
+        )
+        .layer(DefaultBodyLimit::max(crate::MAX_CONTROL_BYTES))
         .layer(middleware::from_fn_with_state(shared.clone(), check_token))
         .with_state(shared)
 }
@@ -436,4 +448,90 @@ async fn health(State(shared): State<Arc<Shared>>) -> Response {
         )
             .into_response(),
     )
+}
+
+/// What the plan view draws, as the run last published it (503 before).
+async fn plan(State(shared): State<Arc<Shared>>) -> Response {
+    let latest = shared.console.plan.borrow().clone();
+    match latest {
+        Some(json) => no_cache(
+            (
+                [(header::CONTENT_TYPE, "application/json")],
+                json.as_str().to_owned(),
+            )
+                .into_response(),
+        ),
+        None => (StatusCode::SERVICE_UNAVAILABLE, "no plan yet\n").into_response(),
+    }
+}
+
+/// Server-Sent Events: every event so far, then each new one. A page that
+/// falls more than the channel's capacity behind skips what it missed.
+async fn events(
+    State(shared): State<Arc<Shared>>,
+    connection: Option<Extension<Connection>>,
+) -> Response {
+    let Ok(permit) = shared.listeners.clone().try_acquire_owned() else {
+        return (StatusCode::SERVICE_UNAVAILABLE, "too many viewers\n").into_response();
+    };
+    let streaming = Streaming::on(connection);
+    let (kept, receiver) = shared.console.events_from_start();
+    let live = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|r| async move { r.ok() });
+    let all = stream::iter(kept).chain(live).map(move |json| {
+        let _held = (&permit, &streaming);
+        Ok::<_, Infallible>(Event::default().event("dive").data(json.as_str()))
+    });
+    no_cache(
+        Sse::new(all)
+            .keep_alive(KeepAlive::new().interval(Duration::from_secs(5)))
+            .into_response(),
+    )
+}
+
+/// The controls: the token always (the query's `token` or an
+/// `Authorization: Bearer` header), then the run's check, the rate limit
+/// and the queue, each refusal a 4xx or 503 with its reason.
+async fn control(
+    State(shared): State<Arc<Shared>>,
+    headers: axum::http::HeaderMap,
+    request: Request,
+    route: crate::ControlRoute,
+) -> Response {
+    let expected = shared.console.control_token.as_bytes();
+    let from_query = Query::<TokenQuery>::try_from_uri(request.uri())
+        .ok()
+        .and_then(|q| q.0.token);
+    let from_header = headers
+        .get(header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.strip_prefix("Bearer "))
+        .map(str::to_owned);
+    let given = from_query.or(from_header);
+    if !given.is_some_and(|g| constant_time_eq(g.as_bytes(), expected)) {
+        return (
+            StatusCode::UNAUTHORIZED,
+            "controls need the run's token (?token= or Authorization: Bearer)\n",
+        )
+            .into_response();
+    }
+    let body = match axum::body::to_bytes(request.into_body(), crate::MAX_CONTROL_BYTES).await {
+        Ok(b) => b,
+        Err(_) => {
+            return (StatusCode::PAYLOAD_TOO_LARGE, "the body is over 4096 bytes\n").into_response();
+        }
+    };
+    use crate::console::Refusal;
+    match shared.console.submit(route, &body) {
+        Ok(()) => (StatusCode::ACCEPTED, "queued\n").into_response(),
+        Err(Refusal::Bad(reason)) => (StatusCode::BAD_REQUEST, format!("{reason}\n")).into_response(),
+        Err(Refusal::TooLarge) => {
+            (StatusCode::PAYLOAD_TOO_LARGE, "the body is over 4096 bytes\n").into_response()
+        }
+        Err(Refusal::TooMany) => (
+            StatusCode::TOO_MANY_REQUESTS,
+            "too many controls: at most 5 a second\n",
+        )
+            .into_response(),
+        Err(Refusal::Unavailable(why)) => (StatusCode::SERVICE_UNAVAILABLE, format!("{why}\n")).into_response(),
+    }
 }
