@@ -21,13 +21,13 @@ use crate::live::{StreamOptions, start_stream};
 /// SIGINT and SIGTERM while a headless run goes: the signal's number,
 /// 0 while none came. The run checks it between steps.
 #[derive(Clone)]
-struct Interrupt(Arc<AtomicUsize>);
+pub(crate) struct Interrupt(Arc<AtomicUsize>);
 
 impl Interrupt {
     /// Catches SIGINT and SIGTERM from now on; a second one of either while
     /// the first is being handled ends the process at once, for a run
     /// stuck somewhere that does not check.
-    fn install() -> Self {
+    pub(crate) fn install() -> Self {
         use signal_hook::consts::{SIGINT, SIGTERM};
         let signal = Arc::new(AtomicUsize::new(0));
         let seen = Arc::new(AtomicBool::new(false));
@@ -47,7 +47,7 @@ impl Interrupt {
         Self(signal)
     }
 
-    fn signal(&self) -> Option<i32> {
+    pub(crate) fn signal(&self) -> Option<i32> {
         match self.0.load(Ordering::Relaxed) {
             0 => None,
             s => Some(s as i32),

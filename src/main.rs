@@ -7,6 +7,7 @@
 //! `render`, `view` and `vessels` draw and inspect.
 
 mod app_error;
+mod classroom_cmd;
 mod game;
 mod headless;
 mod live;
@@ -149,6 +150,19 @@ enum Commands {
         #[arg(long, value_name = "F.glb", requires = "export")]
         out: Option<PathBuf>,
     },
+    /// Show up to eight trainees' runs on one page, each from its own
+    /// simulator's stream (the URL its run printed, token and all): the
+    /// picture, the plan view and the state. Serves until Ctrl-C.
+    Classroom {
+        /// A trainee's stream, e.g. http://10.0.0.7:8090/?token=…; once
+        /// per trainee, 1–8.
+        #[arg(long = "trainee", value_name = "URL", required = true, value_parser = parse_trainee)]
+        trainees: Vec<String>,
+        /// Where the classroom page listens (off loopback it takes a
+        /// token of its own, printed with the URL).
+        #[arg(long, value_name = "ADDR", default_value = "127.0.0.1:8095")]
+        bind: std::net::SocketAddr,
+    },
     /// Re-run a command log (a run's inputs.log) and write the same outputs
     /// again; the telemetry is identical bit for bit on the same build.
     Replay {
@@ -159,6 +173,11 @@ enum Commands {
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+}
+
+/// Parses `--trainee`: a stream's http:// URL.
+fn parse_trainee(s: &str) -> Result<String, String> {
+    roview_stream::check_trainee_url(s).map(|()| s.to_string())
 }
 
 /// Parses `--stream-linger-s`: finite, 0–86400 s.
@@ -209,6 +228,7 @@ fn main() -> ExitCode {
             (Err(e), _) => Err(e),
         },
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
+        Some(Commands::Classroom { trainees, bind }) => classroom_cmd::run(bind, &trainees),
         Some(Commands::Render {
             scenario,
             out,

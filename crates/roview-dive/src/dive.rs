@@ -264,7 +264,9 @@ impl Dive {
         self.recorder.record(step, command, &row, &navigation)?;
         self.summary.record(self.sim.step_index(), &row);
         self.telemetry = row;
-        let happened = self.lesson.after_step(self.sim.faults(), &row, self.sim.impact_mps());
+        let happened = self
+            .lesson
+            .after_step(self.sim.faults(), &row, self.sim.impact_mps());
         if command.capture {
             events.shutter = true;
             events.captured = self.shutter(renderer)?;
@@ -284,7 +286,12 @@ impl Dive {
             let progress = self.survey.progress(self.sim.time_s());
             feed.after_step(&self.sim, &row, renderer, &self.builder, progress)?;
             let survey = &self.survey;
-            feed.plan(&self.sim, &row, || survey.plan_points(), self.look.visibility_m);
+            feed.plan(
+                &self.sim,
+                &row,
+                || survey.plan_points(),
+                self.look.visibility_m,
+            );
         }
         if self.sim.step_index() >= self.world.steps {
             self.end(Outcome::Completed);

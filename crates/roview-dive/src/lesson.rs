@@ -36,7 +36,9 @@ impl Instruction {
     pub fn of(route: ControlRoute, body: &[u8]) -> Result<Self, String> {
         match route {
             ControlRoute::Fault => Fault::from_json(body).map(Self::Strike),
-            ControlRoute::Clear if body.iter().all(u8::is_ascii_whitespace) => Ok(Self::Clear(None)),
+            ControlRoute::Clear if body.iter().all(u8::is_ascii_whitespace) => {
+                Ok(Self::Clear(None))
+            }
             ControlRoute::Clear => serde_json::from_slice::<ClearBody>(body)
                 .map(|b| Self::Clear(b.kind))
                 .map_err(|e| e.to_string()),
@@ -175,7 +177,12 @@ impl Lesson {
 
     /// The events of a step: faults struck or cleared (from the state the
     /// step ran with), the cable snagging or freed, a contact.
-    pub fn after_step(&mut self, faults: &FaultState, row: &Telemetry, impact_mps: Option<f64>) -> Vec<DiveEvent> {
+    pub fn after_step(
+        &mut self,
+        faults: &FaultState,
+        row: &Telemetry,
+        impact_mps: Option<f64>,
+    ) -> Vec<DiveEvent> {
         let t_s = row.t_s;
         let mut out = Vec::new();
         let now = symptoms(faults, t_s);
@@ -206,7 +213,9 @@ impl Lesson {
         if let Some(impact_mps) = impact_mps {
             out.push(EventKind::Contact { impact_mps });
         }
-        out.into_iter().map(|what| DiveEvent { t_s, what }).collect()
+        out.into_iter()
+            .map(|what| DiveEvent { t_s, what })
+            .collect()
     }
 }
 
@@ -216,7 +225,11 @@ fn symptoms(f: &FaultState, t_s: f64) -> Vec<(FaultKind, usize, String)> {
     let mut out = Vec::new();
     for (i, &h) in f.thruster_health.iter().enumerate() {
         if h == 0.0 {
-            out.push((FaultKind::ThrusterLost, i, format!("thruster {} lost", i + 1)));
+            out.push((
+                FaultKind::ThrusterLost,
+                i,
+                format!("thruster {} lost", i + 1),
+            ));
         } else if h < 1.0 {
             out.push((
                 FaultKind::ThrusterEfficiency,
@@ -241,19 +254,30 @@ fn symptoms(f: &FaultState, t_s: f64) -> Vec<(FaultKind, usize, String)> {
         out.push((FaultKind::LampFailed, 0, "lamps failed".into()));
     }
     if f.camera_fog > 0.0 {
-        out.push((FaultKind::CameraFogged, 0, format!("dome fogged {:.0}%", f.camera_fog * 100.0)));
+        out.push((
+            FaultKind::CameraFogged,
+            0,
+            format!("dome fogged {:.0}%", f.camera_fog * 100.0),
+        ));
     }
     if f.video_down(t_s) {
         out.push((FaultKind::VideoDropout, 0, "video lost".into()));
     }
     if let Some(d) = f.depth_drift {
-        out.push((FaultKind::SensorDrift, 0, format!("depth drifting {:+.2} m/min", d.rate_per_s * 60.0)));
+        out.push((
+            FaultKind::SensorDrift,
+            0,
+            format!("depth drifting {:+.2} m/min", d.rate_per_s * 60.0),
+        ));
     }
     if let Some(d) = f.compass_drift {
         out.push((
             FaultKind::SensorDrift,
             1,
-            format!("compass drifting {:+.1}°/min", (d.rate_per_s * 60.0).to_degrees()),
+            format!(
+                "compass drifting {:+.1}°/min",
+                (d.rate_per_s * 60.0).to_degrees()
+            ),
         ));
     }
     if f.reel_jammed {
@@ -286,8 +310,14 @@ mod tests {
             Instruction::of(ControlRoute::Fault, br#"{"kind":"reel_jammed"}"#),
             Ok(Instruction::Strike(Fault::ReelJammed {}))
         );
-        assert_eq!(Instruction::of(ControlRoute::Clear, b""), Ok(Instruction::Clear(None)));
-        assert_eq!(Instruction::of(ControlRoute::Clear, b"{}"), Ok(Instruction::Clear(None)));
+        assert_eq!(
+            Instruction::of(ControlRoute::Clear, b""),
+            Ok(Instruction::Clear(None))
+        );
+        assert_eq!(
+            Instruction::of(ControlRoute::Clear, b"{}"),
+            Ok(Instruction::Clear(None))
+        );
         assert_eq!(
             Instruction::of(ControlRoute::Clear, br#"{"kind":"lamp_failed"}"#),
             Ok(Instruction::Clear(Some(FaultKind::LampFailed)))
@@ -321,7 +351,10 @@ mod tests {
         let f = lesson.live_faults(2.0);
         assert!(f.is_sound());
         let events = lesson.after_step(&f, &Telemetry { t_s: 2.0, ..row }, Some(0.8));
-        let kinds: Vec<_> = events.iter().map(|e| serde_json::to_value(e).unwrap()["kind"].clone()).collect();
+        let kinds: Vec<_> = events
+            .iter()
+            .map(|e| serde_json::to_value(e).unwrap()["kind"].clone())
+            .collect();
         assert_eq!(kinds, ["fault_cleared", "contact"]);
         let json = serde_json::to_string(&events[1]).unwrap();
         assert_eq!(json, r#"{"t_s":2.0,"kind":"contact","impact_mps":0.8}"#);

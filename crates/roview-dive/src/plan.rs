@@ -106,7 +106,9 @@ fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     if pts.len() < 3 {
         return pts;
     }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
     let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * pts.len());
     for pass in 0..2 {
         let start = hull.len();
@@ -116,7 +118,9 @@ fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
             Box::new(pts.iter().rev())
         };
         for &p in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
                 hull.pop();
             }
             hull.push(p);
@@ -136,7 +140,13 @@ pub fn structures(sim: &Sim) -> Vec<Outline> {
         for (name, keep) in [("vessel waterline", 0usize), ("vessel keel", 1)] {
             let pts = hull
                 .iter()
-                .filter(|p| if keep == 0 { p.y.abs() < 0.35 } else { p.y < lowest + 0.35 })
+                .filter(|p| {
+                    if keep == 0 {
+                        p.y.abs() < 0.35
+                    } else {
+                        p.y < lowest + 0.35
+                    }
+                })
                 .map(|p| plan_of(*p))
                 .collect();
             out.push(Outline {
@@ -228,7 +238,11 @@ pub fn plan_view(
     let cable = sim.tether().map(|t| {
         let nodes = t.nodes();
         let stride = nodes.len().div_ceil(MAX_CABLE_POINTS).max(1);
-        let mut pts: Vec<[f64; 3]> = nodes.iter().step_by(stride).map(|n| [n.x, -n.z, -n.y]).collect();
+        let mut pts: Vec<[f64; 3]> = nodes
+            .iter()
+            .step_by(stride)
+            .map(|n| [n.x, -n.z, -n.y])
+            .collect();
         if let Some(last) = nodes.last()
             && (nodes.len() - 1) % stride != 0
         {
@@ -263,7 +277,14 @@ mod tests {
 
     #[test]
     fn the_hull_of_a_square_with_inner_points_is_its_corners() {
-        let pts = vec![[0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [2.0, 2.0], [0.0, 2.0], [0.5, 1.5]];
+        let pts = vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [1.0, 1.0],
+            [2.0, 2.0],
+            [0.0, 2.0],
+            [0.5, 1.5],
+        ];
         let hull = convex_hull(pts);
         assert_eq!(hull, vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]);
     }

@@ -95,7 +95,8 @@ impl Recorder {
     /// event is rare; a killed run keeps every one).
     pub fn event(&mut self, event: &crate::lesson::DiveEvent) -> Result<(), DiveError> {
         if let Some((path, file)) = self.events.as_mut() {
-            let mut line = serde_json::to_vec(event).map_err(|e| DiveError::write(path)(e.into()))?;
+            let mut line =
+                serde_json::to_vec(event).map_err(|e| DiveError::write(path)(e.into()))?;
             line.push(b'\n');
             file.write_all(&line).map_err(DiveError::write(path))?;
         }

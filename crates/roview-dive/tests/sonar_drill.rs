@@ -5,7 +5,6 @@
 use std::path::Path;
 
 use glam::Vec3;
-use parry3d::query::PointQuery;
 use roview_dive::{Dive, DiveSetup};
 use roview_sim::Scenario;
 use roview_vessel::HarbourPart;

@@ -107,6 +107,27 @@ impl PilotParameters {
     }
 }
 
+impl PilotParameters {
+    /// The steady surge speed at full forward stick when the thrusters
+    /// deliver `share` of what the law asks: where the drag takes
+    /// `share · (k (u_c − u) + d(u_c) u_c)` (the law's surge term; 1.0
+    /// gives the envelope's u_c exactly), m/s.
+    pub fn steady_full_surge_mps(&self, vehicle: &VehicleParameters, share: f64) -> f64 {
+        let (k, u_c) = (self.tracking_gain_full[0], self.envelope[0]);
+        let asked = |u: f64| k * (u_c - u) + vehicle.drag(0, u_c);
+        let (mut lo, mut hi) = (0.0, 2.0 * u_c);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if vehicle.drag(0, mid) < share * asked(mid) {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        0.5 * (lo + hi)
+    }
+}
+
 /// What the law reads of the vehicle each step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PilotObservation {

@@ -157,6 +157,35 @@ impl ThrusterAllocation {
         (f, self.wrench(&f))
     }
 
+    /// The share of a surge force `surge_n` that thrusters of health
+    /// `health` deliver once the yaw loop has balanced the moment their
+    /// loss leaves (the heading held: the yaw command found by bisection
+    /// within the yaw axis's ±limit `yaw_limit_nm`). 1 for a sound vehicle;
+    /// 2/3 with one horizontal thruster lost (by hand: the three left, and
+    /// the yaw command that cancels their moment takes a twelfth back).
+    pub fn surge_share_with_heading_held(
+        &self,
+        health: &PerThruster,
+        surge_n: f64,
+        yaw_limit_nm: f64,
+    ) -> f64 {
+        let wrench = |n: f64| {
+            self.deliver(&Vector6::new(surge_n, 0.0, 0.0, 0.0, 0.0, n), health)
+                .1
+        };
+        let (mut lo, mut hi) = (-yaw_limit_nm, yaw_limit_nm);
+        let rising = wrench(hi)[5] > wrench(lo)[5];
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if (wrench(mid)[5] > 0.0) == rising {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        wrench(0.5 * (lo + hi))[0] / surge_n
+    }
+
     /// Per-thruster limits forward and reverse, N.
     pub fn limits_n(&self) -> (&PerThruster, &PerThruster) {
         (&self.max_forward_n, &self.max_reverse_n)
@@ -230,6 +259,23 @@ mod tests {
         );
         assert!((tau[5] + one * moment.z).abs() < 1e-9, "yaw {}", tau[5]);
         assert!(tau[5] > 0.0 && tau[1] > 0.0, "{tau}");
+    }
+
+    #[test]
+    fn with_the_heading_held_one_lost_horizontal_leaves_two_thirds_of_the_surge() {
+        let a = alloc();
+        for lost in 0..4 {
+            let mut health = PerThruster::repeat(1.0);
+            health[lost] = 0.0;
+            let share = a.surge_share_with_heading_held(&health, 50.0, 20.0);
+            assert!(
+                (share - 2.0 / 3.0).abs() < 1e-9,
+                "thruster {}: {share}",
+                lost + 1
+            );
+        }
+        let sound = a.surge_share_with_heading_held(&PerThruster::repeat(1.0), 50.0, 20.0);
+        assert!((sound - 1.0).abs() < 1e-9);
     }
 
     #[test]

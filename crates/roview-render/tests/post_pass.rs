@@ -73,7 +73,13 @@ fn a_fogged_dome_softens_the_picture_and_a_lost_link_blanks_it() {
         })
         .collect();
     let lumas = |s: &RenderScene| -> Vec<f32> {
-        r.render(s, w, h).unwrap().display.unwrap().chunks(4).map(luma).collect()
+        r.render(s, w, h)
+            .unwrap()
+            .display
+            .unwrap()
+            .chunks(4)
+            .map(luma)
+            .collect()
     };
     // Edge sharpness: the steepest step between neighbouring 4×4 blocks
     // along each row (the blocks average the grain away), averaged over

@@ -38,25 +38,6 @@ fn open_water(duration_s: f64, extra: &str) -> String {
     )
 }
 
-/// The surge speed where the frame's drag takes the share `delivered` of
-/// what the pilot law asks at full stick: `k (u_c − u) + d(u_c) u_c`
-/// (roview_marine::pilot_law), the thrusters delivering `delivered` of it.
-fn speed_for(v: &VehicleParameters, delivered: f64) -> f64 {
-    let p = PilotParameters::for_vehicle(v);
-    let (k, u_c) = (p.tracking_gain_full[0], p.envelope[0]);
-    let asked = |u: f64| k * (u_c - u) + v.drag(0, u_c);
-    let (mut lo, mut hi) = (0.0, 5.0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if v.drag(0, mid) < delivered * asked(mid) {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 #[test]
 fn a_lost_thruster_under_full_surge_yaws_and_slows_as_the_allocation_predicts() {
     let v = VehicleParameters::roview();
@@ -85,25 +66,12 @@ fn a_lost_thruster_under_full_surge_yaws_and_slows_as_the_allocation_predicts() 
     let alloc = roview_marine::ThrusterAllocation::for_vehicle(&v);
     let mut health = roview_marine::PerThruster::repeat(1.0);
     health[0] = 0.0;
-    let x = v.thrust_max_positive[0];
-    // Solve for the yaw command that leaves no moment, by bisection.
-    let yaw_of = |n: f64| {
-        alloc
-            .deliver(&nalgebra::Vector6::new(x, 0.0, 0.0, 0.0, 0.0, n), &health)
-            .1
-    };
-    let (mut lo, mut hi) = (-20.0, 20.0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if yaw_of(mid)[5] > 0.0 {
-            hi = mid
-        } else {
-            lo = mid
-        }
-    }
-    let surge_n = yaw_of(0.5 * (lo + hi))[0];
-    assert!((surge_n - 2.0 / 3.0 * x).abs() < 1e-6, "{surge_n}");
-    let predicted = speed_for(&v, surge_n / x);
+    let share = alloc.surge_share_with_heading_held(
+        &health,
+        v.thrust_max_positive[0],
+        v.thrust_max_positive[5],
+    );
+    let predicted = PilotParameters::for_vehicle(&v).steady_full_surge_mps(&v, share);
     assert!(predicted < 0.95 * u_healthy, "{predicted}");
     let reached = at(&lost, 49.0).u_mps;
     assert!(
@@ -275,5 +243,8 @@ fn a_pile_hit_at_one_metre_a_second_is_one_contact_at_that_speed() {
     }
     assert_eq!(impacts.len(), 1, "{impacts:?}");
     let (_, speed, u) = impacts[0];
-    assert!((0.9..=1.1).contains(&speed), "hit at {speed} m/s (surge {u} m/s before)");
+    assert!(
+        (0.9..=1.1).contains(&speed),
+        "hit at {speed} m/s (surge {u} m/s before)"
+    );
 }

@@ -161,7 +161,12 @@ impl Console {
 
     /// The list so far, and a receiver for what follows (subscribed under
     /// the list's lock, so nothing falls between them).
-    pub fn events_from_start(&self) -> (Vec<std::sync::Arc<String>>, broadcast::Receiver<std::sync::Arc<String>>) {
+    pub fn events_from_start(
+        &self,
+    ) -> (
+        Vec<std::sync::Arc<String>>,
+        broadcast::Receiver<std::sync::Arc<String>>,
+    ) {
         let kept = self.events_kept.lock().unwrap_or_else(|e| e.into_inner());
         (kept.iter().cloned().collect(), self.events.subscribe())
     }
@@ -172,7 +177,11 @@ mod tests {
     use super::*;
 
     fn only_json_objects(_: ControlRoute, body: &[u8]) -> Result<(), String> {
-        if body.starts_with(b"{") { Ok(()) } else { Err("not an object".into()) }
+        if body.starts_with(b"{") {
+            Ok(())
+        } else {
+            Err("not an object".into())
+        }
     }
 
     #[test]
@@ -183,10 +192,19 @@ mod tests {
             Err(Refusal::Unavailable("this run takes no controls"))
         );
         c.accept(only_json_objects);
-        assert_eq!(c.submit(ControlRoute::Fault, b"nope"), Err(Refusal::Bad("not an object".into())));
+        assert_eq!(
+            c.submit(ControlRoute::Fault, b"nope"),
+            Err(Refusal::Bad("not an object".into()))
+        );
         c.submit(ControlRoute::Clear, b"{}").unwrap();
         let taken = c.take();
-        assert_eq!(taken, vec![Control { route: ControlRoute::Clear, body: b"{}".to_vec() }]);
+        assert_eq!(
+            taken,
+            vec![Control {
+                route: ControlRoute::Clear,
+                body: b"{}".to_vec()
+            }]
+        );
         assert!(c.take().is_empty());
     }
 
@@ -196,19 +214,30 @@ mod tests {
         c.accept(only_json_objects);
         // The burst passes, then the bucket refuses (it refills at 5/s, far
         // slower than this loop).
-        let results: Vec<_> = (0..50).map(|_| c.submit(ControlRoute::Fault, b"{}")).collect();
+        let results: Vec<_> = (0..50)
+            .map(|_| c.submit(ControlRoute::Fault, b"{}"))
+            .collect();
         let passed = results.iter().filter(|r| r.is_ok()).count();
         assert!((10..=11).contains(&passed), "{passed} passed");
-        assert!(results.iter().any(|r| *r == Err(Refusal::TooMany)));
+        assert!(results.contains(&Err(Refusal::TooMany)));
         assert_eq!(c.take().len(), passed);
         // Nobody draining: the queue stops at its bound, by construction.
         let c = Console::new("t".into());
         c.accept(|_, _| Ok(()));
         for _ in 0..CONTROL_QUEUE {
-            let _ = c.queue.try_send(Control { route: ControlRoute::Fault, body: vec![] });
+            let _ = c.queue.try_send(Control {
+                route: ControlRoute::Fault,
+                body: vec![],
+            });
         }
-        assert!(matches!(c.submit(ControlRoute::Fault, b"{}"), Err(Refusal::Unavailable(_))));
-        assert_eq!(c.submit(ControlRoute::Fault, &[b'{'; MAX_CONTROL_BYTES + 1]), Err(Refusal::TooLarge));
+        assert!(matches!(
+            c.submit(ControlRoute::Fault, b"{}"),
+            Err(Refusal::Unavailable(_))
+        ));
+        assert_eq!(
+            c.submit(ControlRoute::Fault, &[b'{'; MAX_CONTROL_BYTES + 1]),
+            Err(Refusal::TooLarge)
+        );
     }
 
     #[test]

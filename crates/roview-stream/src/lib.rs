@@ -16,12 +16,15 @@
 //! May depend on axum/hyper/tokio (HTTP), jpeg-encoder, serde. Nothing of
 //! ours.
 
+mod classroom;
 mod console;
 mod server;
 
+pub use classroom::{Classroom, MAX_TRAINEES, check_trainee_url};
+
 pub use console::{
-    CONTROL_BURST, CONTROL_QUEUE, CONTROL_RATE_PER_S, Control, ControlCheck, ControlRoute, EVENTS_KEPT,
-    MAX_CONTROL_BYTES,
+    CONTROL_BURST, CONTROL_QUEUE, CONTROL_RATE_PER_S, Control, ControlCheck, ControlRoute,
+    EVENTS_KEPT, MAX_CONTROL_BYTES,
 };
 
 use std::net::SocketAddr;
@@ -336,7 +339,10 @@ impl Stream {
     /// The console's URL: the page with the token its controls need
     /// (on loopback too).
     pub fn console_url(&self) -> String {
-        format!("http://{}/?token={}", self.addr, self.shared.console.control_token)
+        format!(
+            "http://{}/?token={}",
+            self.addr, self.shared.console.control_token
+        )
     }
 
     /// Takes controls from now on, each checked by `check` before it is
@@ -516,7 +522,7 @@ fn descriptor_limit() -> Option<usize> {
 }
 
 /// A fresh 128-bit token from the operating system's generator, as hex.
-fn new_token() -> Result<String, StreamError> {
+pub(crate) fn new_token() -> Result<String, StreamError> {
     let mut bytes = [0u8; 16];
     getrandom::fill(&mut bytes).map_err(|e| StreamError::Start(format!("no randomness: {e}")))?;
     Ok(bytes.iter().map(|b| format!("{b:02x}")).collect())

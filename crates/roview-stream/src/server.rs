@@ -12,12 +12,12 @@ use std::time::{Duration, Instant};
 
 use axum::Router;
 use axum::body::Body;
+use axum::extract::DefaultBodyLimit;
 use axum::extract::{Extension, Query, Request, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
-use axum::extract::DefaultBodyLimit;
 use axum::routing::{get, post};
 use bytes::Bytes;
 use futures_util::stream::{self, Stream, StreamExt};
@@ -35,9 +35,33 @@ const BOUNDARY: &str = "roviewframe";
 /// The viewer page, shipped in the binary.
 const VIEWER_HTML: &str = include_str!("viewer.html");
 
-/// Starts the runtime and the server on their own thread.
+/// The plan view's drawing, shared by the console and the classroom.
+const PLAN_JS: &str = include_str!("plan.js");
+
+/// `/plan.js`.
+pub(crate) async fn plan_js() -> Response {
+    (
+        [(header::CONTENT_TYPE, "text/javascript; charset=utf-8")],
+        PLAN_JS,
+    )
+        .into_response()
+}
+
+/// Starts the runtime and the stream's server on their own thread.
 pub(crate) fn spawn(
     shared: Arc<Shared>,
+    listener: std::net::TcpListener,
+    stopped: tokio::sync::oneshot::Receiver<()>,
+) -> Result<std::thread::JoinHandle<()>, StreamError> {
+    let limits = Limits::of(&shared.config);
+    spawn_app(router(shared), limits, listener, stopped)
+}
+
+/// Starts the runtime and a server of `app` on their own thread, every
+/// connection bounded by `limits`.
+pub(crate) fn spawn_app(
+    app: Router,
+    limits: Limits,
     listener: std::net::TcpListener,
     stopped: tokio::sync::oneshot::Receiver<()>,
 ) -> Result<std::thread::JoinHandle<()>, StreamError> {
@@ -53,8 +77,6 @@ pub(crate) fn spawn(
         tokio::net::TcpListener::from_std(listener)
             .map_err(|e| StreamError::Start(e.to_string()))?
     };
-    let limits = Limits::of(&shared.config);
-    let app = router(shared);
     std::thread::Builder::new()
         .name("roview-http".into())
         .spawn(move || {
@@ -76,10 +98,10 @@ pub(crate) fn spawn(
 
 /// What bounds each connection (see `StreamConfig`).
 #[derive(Clone, Copy)]
-struct Limits {
-    max_connections: usize,
-    header_read_timeout: Duration,
-    idle_timeout: Duration,
+pub(crate) struct Limits {
+    pub max_connections: usize,
+    pub header_read_timeout: Duration,
+    pub idle_timeout: Duration,
 }
 
 impl Limits {
@@ -267,6 +289,7 @@ impl AsyncWrite for Watched {
 fn router(shared: Arc<Shared>) -> Router {
     Router::new()
         .route("/", get(viewer))
+        .route("/plan.js", get(plan_js))
         .route("/stream.mjpg", get(mjpeg))
         .route("/snapshot.jpg", get(snapshot))
         .route("/sonar.jpg", get(sonar))
@@ -293,16 +316,32 @@ struct TokenQuery {
 }
 
 /// Off loopback every request needs the run's token: 401 without it.
+/// What a GET reads may be read by a page of another origin (the
+/// classroom's, showing several trainees' runs): the token, where one is
+/// needed, still guards it.
 async fn check_token(State(shared): State<Arc<Shared>>, request: Request, next: Next) -> Response {
-    if let Some(expected) = &shared.token {
-        let given = Query::<TokenQuery>::try_from_uri(request.uri())
-            .ok()
-            .and_then(|q| q.0.token);
-        if !given.is_some_and(|g| constant_time_eq(g.as_bytes(), expected.as_bytes())) {
-            return (StatusCode::UNAUTHORIZED, "a valid ?token= is required\n").into_response();
-        }
+    if let Some(expected) = &shared.token
+        && !token_given(&request, expected)
+    {
+        return (StatusCode::UNAUTHORIZED, "a valid ?token= is required\n").into_response();
     }
-    next.run(request).await
+    let get = request.method() == axum::http::Method::GET;
+    let mut response = next.run(request).await;
+    if get {
+        response.headers_mut().insert(
+            header::ACCESS_CONTROL_ALLOW_ORIGIN,
+            HeaderValue::from_static("*"),
+        );
+    }
+    response
+}
+
+/// Whether the request's `?token=` is `expected`.
+pub(crate) fn token_given(request: &Request, expected: &str) -> bool {
+    Query::<TokenQuery>::try_from_uri(request.uri())
+        .ok()
+        .and_then(|q| q.0.token)
+        .is_some_and(|g| constant_time_eq(g.as_bytes(), expected.as_bytes()))
 }
 
 /// Compares without an early exit, so the time taken says nothing of how
@@ -476,7 +515,8 @@ async fn events(
     };
     let streaming = Streaming::on(connection);
     let (kept, receiver) = shared.console.events_from_start();
-    let live = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|r| async move { r.ok() });
+    let live = tokio_stream::wrappers::BroadcastStream::new(receiver)
+        .filter_map(|r| async move { r.ok() });
     let all = stream::iter(kept).chain(live).map(move |json| {
         let _held = (&permit, &streaming);
         Ok::<_, Infallible>(Event::default().event("dive").data(json.as_str()))
@@ -517,21 +557,31 @@ async fn control(
     let body = match axum::body::to_bytes(request.into_body(), crate::MAX_CONTROL_BYTES).await {
         Ok(b) => b,
         Err(_) => {
-            return (StatusCode::PAYLOAD_TOO_LARGE, "the body is over 4096 bytes\n").into_response();
+            return (
+                StatusCode::PAYLOAD_TOO_LARGE,
+                "the body is over 4096 bytes\n",
+            )
+                .into_response();
         }
     };
     use crate::console::Refusal;
     match shared.console.submit(route, &body) {
         Ok(()) => (StatusCode::ACCEPTED, "queued\n").into_response(),
-        Err(Refusal::Bad(reason)) => (StatusCode::BAD_REQUEST, format!("{reason}\n")).into_response(),
-        Err(Refusal::TooLarge) => {
-            (StatusCode::PAYLOAD_TOO_LARGE, "the body is over 4096 bytes\n").into_response()
+        Err(Refusal::Bad(reason)) => {
+            (StatusCode::BAD_REQUEST, format!("{reason}\n")).into_response()
         }
+        Err(Refusal::TooLarge) => (
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "the body is over 4096 bytes\n",
+        )
+            .into_response(),
         Err(Refusal::TooMany) => (
             StatusCode::TOO_MANY_REQUESTS,
             "too many controls: at most 5 a second\n",
         )
             .into_response(),
-        Err(Refusal::Unavailable(why)) => (StatusCode::SERVICE_UNAVAILABLE, format!("{why}\n")).into_response(),
+        Err(Refusal::Unavailable(why)) => {
+            (StatusCode::SERVICE_UNAVAILABLE, format!("{why}\n")).into_response()
+        }
     }
 }
