@@ -14,7 +14,7 @@ pub fn run(bind: SocketAddr, trainees: &[String]) -> Result<(), AppError> {
     let interrupt = Interrupt::install();
     let classroom = Classroom::start(bind, trainees)?;
     // Scripts (and the tests) read this line for the address.
-    println!("classroom at {}", classroom.url());
+    crate::live::say(&format!("classroom at {}", classroom.url()));
     while interrupt.signal().is_none() {
         std::thread::sleep(Duration::from_millis(200));
     }

@@ -112,9 +112,11 @@ pub fn start_stream(options: &StreamOptions) -> Result<(Arc<Stream>, FeedOptions
     })?;
     // The instructor's faults and clears, checked as the dive reads them.
     stream.accept_controls(roview_dive::Instruction::check);
-    // Scripts (and the tests) read this line for the address.
-    println!("streaming at {}", stream.url());
-    println!("instructor's console at {}", stream.console_url());
+    // Scripts (and the tests) read these lines for the addresses. A
+    // reader that has gone (`| head -1`) must not end the run: a failed
+    // write is ignored rather than panicking as println! would.
+    say(&format!("streaming at {}", stream.url()));
+    say(&format!("instructor's console at {}", stream.console_url()));
     let feed = FeedOptions {
         size_px: options.size,
         fps: options.fps,
@@ -122,4 +124,11 @@ pub fn start_stream(options: &StreamOptions) -> Result<(Arc<Stream>, FeedOptions
         realtime: options.realtime,
     };
     Ok((Arc::new(stream), feed))
+}
+
+/// Writes a line to stdout, flushed, ignoring a closed pipe.
+pub fn say(line: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{line}").and_then(|()| out.flush());
 }
