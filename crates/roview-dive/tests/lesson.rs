@@ -146,3 +146,66 @@ fn an_instructors_fault_comes_in_at_the_next_step_and_clears() {
         ]
     );
 }
+
+/// The camera's faults reach the pilot's picture only: a fogged dome and
+/// a lost video on the FPV, for as long as they last; the chase camera
+/// (not the vehicle's) and the tool views untouched.
+#[test]
+fn the_domes_fog_and_a_lost_video_reach_the_pilots_picture() {
+    use roview_dive::CameraKind;
+    use roview_render::View;
+    let scenario = Scenario::parse(
+        "duration_s = 5.0\n[ocean]\npreset = \"still\"\n[scene]\nseabed_depth_m = 20.0\n",
+        "camera.toml",
+    )
+    .unwrap();
+    let mut dive = Dive::of_scenario(&scenario, DiveSetup::quiet("camera.toml")).unwrap();
+    dive.instruct(Instruction::Strike(Fault::CameraFogged { amount: 0.7 }));
+    dive.instruct(Instruction::Strike(Fault::VideoDropout { duration_s: 1.0 }));
+    dive.step(None, None).unwrap();
+    let fpv = dive.scene(CameraKind::Fpv);
+    assert!((fpv.dome_fog - 0.7).abs() < 1e-6 && fpv.video_lost);
+    let chase = dive.scene(CameraKind::Chase);
+    assert!(chase.dome_fog == 0.0 && !chase.video_lost);
+    let mask = dive
+        .builder()
+        .scene(dive.sim(), CameraKind::Fpv, View::FoulingMask);
+    assert!(mask.dome_fog == 0.0 && !mask.video_lost);
+    while dive.sim().time_s() < 1.5 {
+        dive.step(None, None).unwrap();
+    }
+    assert!(
+        !dive.scene(CameraKind::Fpv).video_lost,
+        "the link is back after 1 s"
+    );
+    let kinds: Vec<_> = dive.events().iter().map(|e| e.what.clone()).collect();
+    assert!(kinds.contains(&EventKind::FaultCleared {
+        fault: FaultKind::VideoDropout,
+        detail: "video lost".into()
+    }));
+}
+
+/// Flown into a pile at 1 m/s, the event list has one contact at that
+/// speed.
+#[test]
+fn a_pile_hit_is_listed_with_its_impact_speed() {
+    let text = "duration_s = 20.0\n[ocean]\npreset = \"still\"\n[start]\n\
+                position_m = [0.0, -8.0, 8.0]\nheading_deg = 0.0\n[scene]\nseabed_depth_m = 30.0\n\
+                [[obstacle]]\nkind = \"pile\"\nposition_m = [0.0, -30.0, 0.0]\nradius_m = 0.4\nheight_m = 28.0\n\
+                [[input]]\nt_s = 0.0\nsurge = 0.6666666666666666\n";
+    let scenario = Scenario::parse(text, "pile.toml").unwrap();
+    let mut dive = Dive::of_scenario(&scenario, DiveSetup::quiet("pile.toml")).unwrap();
+    while !dive.is_over() {
+        dive.step(None, None).unwrap();
+    }
+    let contacts: Vec<f64> = dive
+        .events()
+        .iter()
+        .filter_map(|e| match e.what {
+            EventKind::Contact { impact_mps } => Some(impact_mps),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(contacts.len(), 1, "{contacts:?}");
+    assert!((0.9..=1.1).contains(&contacts[0]), "{contacts:?}");
+}
