@@ -5,10 +5,15 @@
 
 const PLAN_STATE_COLOUR = { slack: '#86efac', reach_limit: '#fde047', snagged: '#f87171' };
 
-// A view that shows the whole harbour and the vehicle.
+// A view of where the lesson is: the vehicle, the umbilical, the vessel,
+// its points and the scenario's obstacles (not the whole quay, which runs
+// far beyond them), 5 m round.
 function fitPlanView(canvas, p) {
   const xs = [p.vehicle.east_m], ys = [p.vehicle.north_m];
-  for (const s of p.structures) for (const [x, y] of s.polygon) { xs.push(x); ys.push(y); }
+  const add = ([x, y]) => { xs.push(x); ys.push(y); };
+  for (const s of p.structures) if (s.name.startsWith('vessel') || s.name === 'obstacle') s.polygon.forEach(add);
+  for (const pt of p.points) add([pt.east_m, pt.north_m]);
+  if (p.cable) p.cable.points.forEach(add);
   const w = canvas.clientWidth, h = canvas.clientHeight;
   const spanX = Math.max(...xs) - Math.min(...xs) + 10, spanY = Math.max(...ys) - Math.min(...ys) + 10;
   return { cx: (Math.max(...xs) + Math.min(...xs)) / 2, cy: (Math.max(...ys) + Math.min(...ys)) / 2,
