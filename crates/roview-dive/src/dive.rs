@@ -204,12 +204,21 @@ impl Dive {
         renderer: Option<&Renderer>,
     ) -> Result<DiveEvents, DiveError> {
         let mut events = DiveEvents::default();
+        // A frame's catch-up renders the stream's mirror camera once at
+        // most: on a slow machine a frame covers several of the stream's
+        // frame times, and rendering each would slow the game further.
+        if let Some(feed) = self.setup.feed.as_mut() {
+            feed.one_picture_per_frame(true);
+        }
         for _ in 0..self.clock.add(frame) {
             if self.is_over() {
                 self.clock.forget();
                 break;
             }
             events.merge(self.step(pilot, renderer)?);
+        }
+        if let Some(feed) = self.setup.feed.as_mut() {
+            feed.one_picture_per_frame(false);
         }
         Ok(events)
     }

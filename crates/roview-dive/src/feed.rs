@@ -44,6 +44,9 @@ pub struct StreamFeed {
     track: Track,
     structures: Option<Arc<Vec<Outline>>>,
     next_plan_s: f64,
+    /// Within a front end's frame: `Some(asked)` once a picture was asked
+    /// for in it (one is enough), `None` outside frames.
+    frame_pictures: Option<bool>,
     options: FeedOptions,
     capture: Capture,
     next_frame_s: f64,
@@ -59,12 +62,21 @@ impl StreamFeed {
             track: Track::new(),
             structures: None,
             next_plan_s: 0.0,
+            frame_pictures: None,
             options,
             capture: Capture::new(),
             next_frame_s: 0.0,
             wall_start: Instant::now(),
             tag: 0,
         }
+    }
+
+    /// Starts (`true`) or ends a front end's frame: within one, the mirror
+    /// camera is rendered at most once, however many of the stream's
+    /// frame times the frame's steps cross (the telemetry still goes at
+    /// each).
+    pub fn one_picture_per_frame(&mut self, within: bool) {
+        self.frame_pictures = within.then_some(false);
     }
 
     /// The stream fed.
@@ -105,6 +117,12 @@ impl StreamFeed {
         let Some(renderer) = renderer else {
             return Ok(());
         };
+        if self.frame_pictures == Some(true) {
+            return Ok(());
+        }
+        if let Some(asked) = self.frame_pictures.as_mut() {
+            *asked = true;
+        }
         let scene = builder.scene(sim, CameraKind::Fpv, View::Final);
         self.tag += 1;
         let (w, h) = self.options.size_px;
