@@ -15,6 +15,7 @@ use roview_sim::{
     Command, InputLog, Look, RunSummary, Scenario, Sim, SimError, Telemetry, VehicleState,
 };
 
+use crate::assessment::Assessor;
 use crate::clock::FixedStepClock;
 use crate::deploy::DeploySequence;
 use crate::error::DiveError;
@@ -138,6 +139,7 @@ pub struct Dive {
     finished: Option<DiveResults>,
     lesson: Lesson,
     events: Vec<DiveEvent>,
+    assessor: Assessor,
 }
 
 impl Dive {
@@ -180,6 +182,7 @@ impl Dive {
             sim_error: None,
             finished: None,
             lesson: Lesson::new(&look.faults),
+            assessor: Assessor::new(&look),
             events: Vec::new(),
             setup,
             world,
@@ -276,6 +279,7 @@ impl Dive {
         let happened = self
             .lesson
             .after_step(self.sim.faults(), &row, self.sim.impact_mps());
+        self.assessor.record(&row, self.sim.impact_mps());
         if command.capture {
             events.shutter = true;
             events.captured = self.shutter(renderer)?;
@@ -302,7 +306,13 @@ impl Dive {
                 self.look.visibility_m,
             );
         }
-        if self.sim.step_index() >= self.world.steps {
+        if self.sim.step_index() >= self.world.steps
+            || self
+                .look
+                .drill
+                .as_ref()
+                .is_some_and(|d| d.finished(row.t_s, [row.x_m, row.y_m, row.z_m]))
+        {
             self.end(Outcome::Completed);
         }
         Ok(events)
@@ -451,6 +461,7 @@ impl Dive {
         if let Some(feed) = self.setup.feed.as_mut() {
             feed.finish(&self.telemetry, mission.as_ref(), renderer)?;
         }
+        let assessment = self.assessor.report(&summary, mission.as_ref());
         let results = DiveResults {
             summary,
             source: self.setup.source_name.clone(),
@@ -461,6 +472,7 @@ impl Dive {
             mission,
             autopilot: self.survey.autopilot_report(),
             gallery: self.gallery_entries().to_vec(),
+            assessment,
         };
         if let Some(dir) = &self.setup.dir {
             results.write(&dir.join("results.json"))?;

@@ -24,6 +24,7 @@
 //! caller and the stream feed's real-time pacing: the sim is fed commands
 //! only, so a dive replays bit for bit.
 
+pub mod assessment;
 pub mod clock;
 pub mod deploy;
 pub mod dive;
@@ -41,6 +42,7 @@ pub mod sensors;
 pub mod sonar_feed;
 pub mod survey;
 
+pub use assessment::{Assessment, Assessor, Judged, MetricValue};
 pub use clock::{FixedStepClock, MAX_CATCH_UP};
 pub use deploy::{DeployParameters, DeployPhase, DeploySequence};
 pub use dive::{Control, Dive, DiveEvents, DiveSetup};

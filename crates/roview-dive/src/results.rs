@@ -7,6 +7,7 @@ use roview_mission::MissionResults;
 use roview_sim::RunSummary;
 use serde::Serialize;
 
+use crate::assessment::Assessment;
 use crate::error::DiveError;
 use crate::gallery::GalleryEntry;
 use crate::survey::AutopilotReport;
@@ -53,6 +54,8 @@ pub struct DiveResults {
     pub autopilot: Option<AutopilotReport>,
     /// The photographs, in the order taken.
     pub gallery: Vec<GalleryEntry>,
+    /// The metrics a school assesses a pilot on, and a drill's marks.
+    pub assessment: Assessment,
 }
 
 impl DiveResults {

@@ -41,6 +41,53 @@ pub fn fpv_eye(state: &roview_sim::VehicleState) -> (Vec3, Vec3) {
     (eye.as_vec3(), (state.world_from_body * look_body).as_vec3())
 }
 
+/// A drill's gates, drawn at its path's waypoints (a closed path's last,
+/// its first again, once): square frames of yellow foam 1.5 m across,
+/// facing along the leg that arrives at each (the first along the leg
+/// that leaves it). Drawn only: the vehicle flies through them.
+fn gates(path: &[[f64; 3]]) -> Vec<Arc<RenderMesh>> {
+    const HALF_M: f32 = 0.75;
+    const BAR_M: f32 = 0.03;
+    let points: Vec<Vec3> = path
+        .iter()
+        .map(|p| DVec3::from_array(*p).as_vec3())
+        .collect();
+    let closed = points.len() > 2 && points.first() == points.last();
+    let count = if closed {
+        points.len() - 1
+    } else {
+        points.len()
+    };
+    let mut out = Vec::new();
+    for i in 0..count {
+        let along = match (i.checked_sub(1).map(|j| points[j]), points.get(i + 1)) {
+            (Some(prev), _) => points[i] - prev,
+            (None, Some(next)) => *next - points[i],
+            (None, None) => Vec3::NEG_Z,
+        };
+        let along = Vec3::new(along.x, 0.0, along.z)
+            .try_normalize()
+            .unwrap_or(Vec3::NEG_Z);
+        let side = Vec3::Y.cross(along);
+        let rotation = glam::Quat::from_mat3(&glam::Mat3::from_cols(side, Vec3::Y, -along));
+        let c = points[i];
+        for (offset, half) in [
+            (Vec3::Y * HALF_M, Vec3::new(HALF_M + BAR_M, BAR_M, BAR_M)),
+            (-Vec3::Y * HALF_M, Vec3::new(HALF_M + BAR_M, BAR_M, BAR_M)),
+            (side * HALF_M, Vec3::new(BAR_M, HALF_M, BAR_M)),
+            (-side * HALF_M, Vec3::new(BAR_M, HALF_M, BAR_M)),
+        ] {
+            out.push(Arc::new(roview_render::vehicle_scene::oriented_box(
+                c + offset,
+                half,
+                rotation,
+                Material::Buoyancy,
+            )));
+        }
+    }
+    out
+}
+
 /// Builds render scenes of one run's sim.
 pub struct SceneBuilder {
     statics: Vec<Arc<RenderMesh>>,
@@ -69,6 +116,9 @@ impl SceneBuilder {
             let (points, triangles) = o.triangles();
             Arc::new(RenderMesh::flat(&points, &triangles, Material::Concrete))
         }));
+        if let Some(drill) = &look.drill {
+            statics.extend(gates(&drill.path_m));
+        }
         let render = &look.render;
         Self {
             statics,

@@ -21,6 +21,7 @@
 
 pub mod camera_mount;
 pub mod command;
+pub mod drill;
 pub mod fault;
 pub mod input_log;
 pub mod obstacle;
@@ -34,6 +35,7 @@ pub mod validation;
 
 pub use camera_mount::{CameraMount, CameraMountParameters};
 pub use command::{Command, Lamps};
+pub use drill::{DrillSpec, Metric, Threshold};
 pub use fault::{DriftingSensor, Fault, FaultKind, FaultState, ScheduledFault};
 pub use input_log::{InputLog, InputLogError};
 pub use obstacle::ObstacleSpec;

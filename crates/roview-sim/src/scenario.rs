@@ -36,6 +36,7 @@ use roview_vessel::{
 };
 
 use crate::command::{Command, Lamps};
+use crate::drill::{DrillSpec, MAX_ASSESSMENTS, Threshold};
 use crate::fault::{Fault, FaultState, ScheduledFault};
 use crate::obstacle::ObstacleSpec;
 use crate::sim_config::{DEFAULT_STEP_HZ, SimConfig, TetherConfig};
@@ -124,6 +125,10 @@ pub struct Scenario {
     pub inputs: Vec<InputPoint>,
     /// Scripted faults, in time order.
     pub faults: Vec<ScheduledFault>,
+    /// The drill's track, when it is one.
+    pub drill: Option<DrillSpec>,
+    /// The drill's pass marks.
+    pub assessment: Vec<Threshold>,
     /// The umbilical, when enabled.
     pub tether: Option<TetherSettings>,
     /// Structure for tether drills.
@@ -166,6 +171,12 @@ pub struct Look {
     /// them already.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<ScheduledFault>,
+    /// The drill flown (`[drill]`), when the scenario is one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drill: Option<DrillSpec>,
+    /// Its pass marks (`[[assessment]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub assessment: Vec<Threshold>,
 }
 
 impl Default for Look {
@@ -180,6 +191,8 @@ impl Default for Look {
             mission: MissionSettings::default(),
             seed: 0,
             faults: Vec::new(),
+            drill: None,
+            assessment: Vec::new(),
         }
     }
 }
@@ -254,6 +267,11 @@ struct RawScenario {
     /// `[[fault]]` tables: `t_s` and a [`Fault`]'s fields.
     #[serde(default)]
     fault: Vec<Spanned<toml::Table>>,
+    /// `[drill]`: the track a drill asks for.
+    drill: Option<Spanned<toml::Table>>,
+    /// `[[assessment]]`: a drill's pass marks.
+    #[serde(default)]
+    assessment: Vec<Spanned<toml::Table>>,
 }
 
 #[derive(Deserialize)]
@@ -656,6 +674,26 @@ impl Scenario {
         };
 
         let faults = parse_faults(&src, &raw.fault, duration_s)?;
+        let drill = match &raw.drill {
+            None => None,
+            Some(table) => Some(parse_table::<DrillSpec>(
+                &src,
+                table,
+                "[drill]",
+                DrillSpec::validate,
+            )?),
+        };
+        if let Some(extra) = raw.assessment.get(MAX_ASSESSMENTS) {
+            return Err(src.error(
+                extra,
+                format!("a scenario has at most {MAX_ASSESSMENTS} [[assessment]] entries"),
+            ));
+        }
+        let assessment = raw
+            .assessment
+            .iter()
+            .map(|t| parse_table::<Threshold>(&src, t, "[[assessment]]", Threshold::validate))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut obstacles = Vec::with_capacity(raw.obstacle.len());
         for o in &raw.obstacle {
             obstacles.push(parse_obstacle(&src, o, seabed_depth_m)?);
@@ -671,6 +709,8 @@ impl Scenario {
             seabed_depth_m,
             inputs,
             faults,
+            drill,
+            assessment,
             tether,
             obstacles,
             vessel: harbour.as_ref().map(|h| h.vessel.description.clone()),
@@ -819,6 +859,8 @@ impl Scenario {
             mission: self.mission.clone(),
             seed: self.seed,
             faults: self.faults.clone(),
+            drill: self.drill.clone(),
+            assessment: self.assessment.clone(),
         }
     }
 
@@ -1038,4 +1080,18 @@ fn parse_faults(
     }
     out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
     Ok(out)
+}
+
+/// A table read as `T` and checked by `check`; errors name the table's
+/// line and what is wrong.
+fn parse_table<T: serde::de::DeserializeOwned>(
+    src: &TomlSource,
+    table: &Spanned<toml::Table>,
+    what: &str,
+    check: fn(&T) -> Result<(), String>,
+) -> Result<T, ScenarioError> {
+    T::deserialize(toml::Value::Table(table.get_ref().clone()))
+        .map_err(|e| e.to_string())
+        .and_then(|v| check(&v).map(|()| v))
+        .map_err(|e| src.error(table, format!("{what}: {}", e.trim())))
 }
