@@ -69,6 +69,8 @@ pub struct HeadlessOptions {
     pub linger: Duration,
     /// Carry the imaging sonar (its fan on the stream).
     pub sonar: bool,
+    /// Add the dive to this trainee's record.
+    pub trainee: Option<String>,
 }
 
 /// `roview headless --scenario FILE --out DIR [--render] [--stream …]`.
@@ -90,6 +92,7 @@ pub fn run_scenario(
         stream,
         linger: options.linger,
         sonar: options.sonar,
+        trainee: options.trainee,
     };
     execute(world, run)
 }
@@ -124,6 +127,7 @@ pub fn replay(log_path: &Path, out: &Path) -> Result<(), AppError> {
         stream: None,
         linger: Duration::ZERO,
         sonar: false,
+        trainee: None,
     };
     execute(log, run)
 }
@@ -136,6 +140,7 @@ struct Run<'a> {
     stream: Option<(Arc<Stream>, FeedOptions)>,
     linger: Duration,
     sonar: bool,
+    trainee: Option<String>,
 }
 
 /// Flies `world` to its end (or a signal) as fast as the machine allows,
@@ -149,6 +154,7 @@ fn execute(world: InputLog, run: Run<'_>) -> Result<(), AppError> {
         stream,
         linger,
         sonar,
+        trainee,
     } = run;
     let interrupt = Interrupt::install();
     let progress = Progress::new(world.steps);
@@ -172,6 +178,9 @@ fn execute(world: InputLog, run: Run<'_>) -> Result<(), AppError> {
     }
     progress.finish();
     let results = dive.finish(renderer)?;
+    if let Some(trainee) = &trainee {
+        crate::record_cmd::save(&results, trainee, Some(out));
+    }
     let wall_s = wall.elapsed().as_secs_f64();
     let summary = &results.summary;
     tracing::info!(

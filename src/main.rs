@@ -11,6 +11,7 @@ mod classroom_cmd;
 mod game;
 mod headless;
 mod live;
+mod record_cmd;
 mod render_cmd;
 mod vessels_cmd;
 mod view_cmd;
@@ -54,6 +55,10 @@ struct Cli {
     /// Window size, px.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = render_cmd::parse_size)]
     size: (u32, u32),
+    /// Add every dive to this trainee's record (`roview progress` lists
+    /// it).
+    #[arg(long, value_name = "NAME", value_parser = record_cmd::parse_trainee_name)]
+    trainee: Option<String>,
     #[command(flatten)]
     stream: live::StreamArgs,
 }
@@ -80,6 +85,10 @@ enum Commands {
         /// once), 0–86400.
         #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = parse_linger_s)]
         stream_linger_s: f64,
+        /// Add the dive to this trainee's record (the user's data folder,
+        /// or $ROVIEW_DATA_DIR): `roview progress` lists it.
+        #[arg(long, value_name = "NAME", value_parser = record_cmd::parse_trainee_name)]
+        trainee: Option<String>,
         #[command(flatten)]
         stream: live::StreamArgs,
     },
@@ -163,6 +172,22 @@ enum Commands {
         #[arg(long, value_name = "ADDR", default_value = "127.0.0.1:8095")]
         bind: std::net::SocketAddr,
     },
+    /// List the trainees' recorded dives: each dive's drill or scenario,
+    /// time, grade, whether it passed its marks and which failed.
+    Progress {
+        /// Only this trainee's dives.
+        #[arg(long, value_name = "NAME")]
+        trainee: Option<String>,
+        /// JSON for scripts: every dive with all its metrics.
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// CSV: a row per dive and metric.
+        #[arg(long)]
+        csv: bool,
+        /// The record to read (default: the user's data folder's).
+        #[arg(long, value_name = "FILE")]
+        record: Option<PathBuf>,
+    },
     /// Re-run a command log (a run's inputs.log) and write the same outputs
     /// again; the telemetry is identical bit for bit on the same build.
     Replay {
@@ -210,6 +235,7 @@ fn main() -> ExitCode {
             out,
             realtime,
             stream_linger_s,
+            trainee,
             stream,
         }) => match (stream.options(realtime), realtime) {
             (Ok(None), true) => Err(app_error::AppError::Usage(
@@ -223,12 +249,26 @@ fn main() -> ExitCode {
                     sonar: stream.sonar,
                     stream: options,
                     linger: std::time::Duration::from_secs_f64(stream_linger_s),
+                    trainee,
                 },
             ),
             (Err(e), _) => Err(e),
         },
         Some(Commands::Replay { log, out }) => headless::replay(&log, &out),
         Some(Commands::Classroom { trainees, bind }) => classroom_cmd::run(bind, &trainees),
+        Some(Commands::Progress {
+            trainee,
+            json,
+            csv,
+            record,
+        }) => {
+            let format = match (json, csv) {
+                (true, _) => record_cmd::ProgressFormat::Json,
+                (_, true) => record_cmd::ProgressFormat::Csv,
+                _ => record_cmd::ProgressFormat::Table,
+            };
+            record_cmd::progress(trainee.as_deref(), format, record)
+        }
         Some(Commands::Render {
             scenario,
             out,
@@ -290,6 +330,7 @@ fn main() -> ExitCode {
                 quit_after_s: cli.quit_after_s,
                 screenshot: cli.screenshot,
                 size: cli.size,
+                trainee: cli.trainee,
                 stream,
                 started,
             })

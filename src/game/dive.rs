@@ -28,6 +28,8 @@ pub struct GameDive {
     pub lamps: Lamps,
     /// The camera shown.
     pub camera: CameraKind,
+    /// Whose record the dive goes into, if anyone's.
+    pub trainee: Option<String>,
 }
 
 impl GameDive {
@@ -55,6 +57,7 @@ impl GameDive {
             lamps: Lamps::lit(scenario.render.lights),
             heading_hold: true,
             camera: CameraKind::Chase,
+            trainee: None,
             dive,
         })
     }
@@ -127,7 +130,12 @@ impl GameDive {
 
     /// Ends the dive and writes its results and log; returns the folder.
     pub fn save(&mut self, renderer: Option<&Renderer>) -> Result<Option<PathBuf>, AppError> {
-        self.dive.finish(renderer)?;
+        let results = self.dive.finish(renderer)?;
+        // Once per dive: a second save (the results screen, then quitting)
+        // records nothing more.
+        if let Some(trainee) = self.trainee.take() {
+            crate::record_cmd::save(&results, &trainee, self.dive.dir().map(|d| d.as_path()));
+        }
         Ok(self.dive.dir().cloned())
     }
 }

@@ -61,6 +61,8 @@ pub struct GameArgs {
     pub screenshot: Option<PathBuf>,
     /// Window size, px.
     pub size: (u32, u32),
+    /// Add every dive to this trainee's record.
+    pub trainee: Option<String>,
     /// Serve the instructor's stream.
     pub stream: Option<StreamOptions>,
     /// When the process started, for the startup time.
@@ -363,6 +365,7 @@ impl Game {
         let quality = self.settings.quality;
         match GameDive::start(scenario.clone(), dir, feed, quality) {
             Ok(mut dive) => {
+                dive.trainee = self.args.trainee.clone();
                 dive.heading_hold = self.settings.heading_hold;
                 self.input.release_all();
                 self.last_scenario = Some(scenario);

@@ -59,6 +59,48 @@ pub struct DiveResults {
 }
 
 impl DiveResults {
+    /// The dive as the trainee's record keeps it: who, when (Unix
+    /// seconds, the caller's clock), the outcome, the survey's grade and
+    /// score, every metric with its mark, and the dive's folder.
+    pub fn record_entry(
+        &self,
+        trainee: &str,
+        recorded_unix_s: i64,
+        folder: Option<&Path>,
+    ) -> roview_record::DiveEntry {
+        let a = &self.assessment;
+        let metrics = a
+            .metrics
+            .iter()
+            .map(|m| {
+                let mark = a.thresholds.iter().find(|j| j.threshold.metric == m.metric);
+                roview_record::MetricEntry {
+                    name: m.metric.name().to_owned(),
+                    value: m.value,
+                    pass_below: mark.and_then(|j| j.threshold.pass_below),
+                    pass_above: mark.and_then(|j| j.threshold.pass_above),
+                    passed: mark.map(|j| j.passed),
+                }
+            })
+            .collect();
+        roview_record::DiveEntry {
+            trainee: trainee.to_owned(),
+            recorded_unix_s,
+            source: self.source.clone(),
+            drill: a.drill.clone(),
+            outcome: serde_json::to_value(self.outcome)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_owned))
+                .unwrap_or_default(),
+            grade: self.mission.as_ref().map(|m| format!("{:?}", m.grade)),
+            score: self.mission.as_ref().map(|m| i64::from(m.score)),
+            passed: a.passed,
+            sim_time_s: self.summary.sim_time_s,
+            folder: folder.map(|f| f.display().to_string()),
+            metrics,
+        }
+    }
+
     /// Writes the results as pretty JSON to `path`.
     pub fn write(&self, path: &Path) -> Result<(), DiveError> {
         let mut file = std::fs::File::create(path).map_err(DiveError::write(path))?;

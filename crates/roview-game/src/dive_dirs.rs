@@ -4,6 +4,12 @@ use std::path::{Path, PathBuf};
 
 use crate::settings_store::project_dirs;
 
+/// The platform's data folder for the game (dives, the trainee's
+/// record); `None` when the system has no home directory.
+pub fn data_dir() -> Option<PathBuf> {
+    project_dirs().map(|dirs| dirs.data_dir().to_path_buf())
+}
+
 /// The folder of per-dive folders, `<data dir>/dives`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DiveDirs {

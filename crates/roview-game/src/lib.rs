@@ -30,7 +30,7 @@ pub mod screen;
 pub mod settings;
 pub mod settings_store;
 
-pub use dive_dirs::DiveDirs;
+pub use dive_dirs::{DiveDirs, data_dir};
 pub use input_event::{GamepadAxis, GamepadButton, InputEvent, Key};
 pub use input_map::{
     Action, Device, InputMapper, InputSettings, ReelHeld, control_guide, shape_axis,
