@@ -22,7 +22,9 @@ use crate::error::DiveError;
 use crate::feed::StreamFeed;
 use crate::gallery::{Gallery, GalleryEntry, Shot};
 use crate::lesson::{DiveEvent, EventKind, Instruction, Lesson, instructions};
+use crate::plan::Trace;
 use crate::recorder::Recorder;
+use crate::report;
 use crate::results::{DiveResults, Outcome};
 use crate::scene_builder::{CameraKind, SceneBuilder};
 use crate::sensors::DiveSensors;
@@ -140,6 +142,10 @@ pub struct Dive {
     lesson: Lesson,
     events: Vec<DiveEvent>,
     assessor: Assessor,
+    /// For the report: [t, east, north, depth] and [t, paid out, state,
+    /// strain], a sample a second.
+    track: Trace,
+    tether: Trace,
 }
 
 impl Dive {
@@ -183,6 +189,8 @@ impl Dive {
             finished: None,
             lesson: Lesson::new(&look.faults),
             assessor: Assessor::new(&look),
+            track: Trace::every(1.0),
+            tether: Trace::every(1.0),
             events: Vec::new(),
             setup,
             world,
@@ -280,6 +288,17 @@ impl Dive {
             .lesson
             .after_step(self.sim.faults(), &row, self.sim.impact_mps());
         self.assessor.record(&row, self.sim.impact_mps());
+        self.track.add(row.t_s, [row.x_m, -row.z_m, row.depth_m]);
+        if let (Some(paid), Some(state)) = (row.tether_deployed_m, row.tether_state) {
+            self.tether.add(
+                row.t_s,
+                [
+                    paid,
+                    report::state_code(state),
+                    row.tether_strain.unwrap_or(0.0),
+                ],
+            );
+        }
         if command.capture {
             events.shutter = true;
             events.captured = self.shutter(renderer)?;
@@ -476,6 +495,14 @@ impl Dive {
         };
         if let Some(dir) = &self.setup.dir {
             results.write(&dir.join("results.json"))?;
+            let structures = crate::plan::structures(&self.sim);
+            report::write_report(&report::ReportData {
+                results: &results,
+                track: self.track.points(),
+                tether: self.tether.points(),
+                structures: &structures,
+                dir,
+            })?;
         }
         self.finished = Some(results.clone());
         Ok(results)

@@ -182,30 +182,32 @@ fn footprint(name: String, aabb: &parry3d::bounding_volume::Aabb) -> Outline {
     }
 }
 
-/// The track, kept within [`MAX_TRACK_POINTS`] by thinning.
+/// Samples over time, [t, a, b, c], kept within [`MAX_TRACK_POINTS`] by
+/// thinning: when full, every other sample goes and the spacing doubles,
+/// so a long dive keeps its whole span, coarser.
 #[derive(Clone, Debug, Default)]
-pub struct Track {
+pub struct Trace {
     points: Vec<[f64; 4]>,
     spacing_s: f64,
     next_s: f64,
 }
 
-impl Track {
-    /// A track sampled every half second.
-    pub fn new() -> Self {
+impl Trace {
+    /// A trace sampled every `spacing_s`.
+    pub fn every(spacing_s: f64) -> Self {
         Self {
             points: Vec::new(),
-            spacing_s: 0.5,
+            spacing_s,
             next_s: 0.0,
         }
     }
 
-    /// Adds the row's position when it is due.
-    pub fn add(&mut self, row: &Telemetry) {
-        if row.t_s + 1e-9 < self.next_s {
+    /// Adds a sample at `t_s` when one is due.
+    pub fn add(&mut self, t_s: f64, values: [f64; 3]) {
+        if t_s + 1e-9 < self.next_s {
             return;
         }
-        self.next_s = row.t_s + self.spacing_s;
+        self.next_s = t_s + self.spacing_s;
         if self.points.len() >= MAX_TRACK_POINTS {
             let mut k = 0;
             self.points.retain(|_| {
@@ -214,12 +216,40 @@ impl Track {
             });
             self.spacing_s *= 2.0;
         }
-        self.points.push([row.t_s, row.x_m, -row.z_m, row.depth_m]);
+        self.points.push([t_s, values[0], values[1], values[2]]);
+    }
+
+    /// The samples so far.
+    pub fn points(&self) -> &[[f64; 4]] {
+        &self.points
+    }
+}
+
+/// The vehicle's track on the plan: [t, east, north, depth], twice a
+/// second.
+#[derive(Clone, Debug)]
+pub struct Track(Trace);
+
+impl Default for Track {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Track {
+    /// A track sampled every half second.
+    pub fn new() -> Self {
+        Self(Trace::every(0.5))
+    }
+
+    /// Adds the row's position when it is due.
+    pub fn add(&mut self, row: &Telemetry) {
+        self.0.add(row.t_s, [row.x_m, -row.z_m, row.depth_m]);
     }
 
     /// The points so far.
     pub fn points(&self) -> &[[f64; 4]] {
-        &self.points
+        self.0.points()
     }
 }
 
