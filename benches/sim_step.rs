@@ -1,7 +1,8 @@
 //! One fixed sim step without tether (pilot law, actuator, Fossen model,
 //! rapier step, altimeter ray), in inspection seas with a current.
 //! Target: ≤ 50 µs, i.e. a headless run ≥ 80× real time at 240 Hz; the
-//! same through the Dive driver within 10% of it.
+//! same through the Dive driver within 10% of it; the assessment's metrics
+//! under 1 µs of it.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -45,6 +46,30 @@ fn bench(c: &mut Criterion) {
     let mut s = sim();
     let cmd = command();
     c.bench_function("sim/step_no_tether", |b| b.iter(|| s.step(black_box(&cmd))));
+    // The assessment's share of a step (a drill with every track metric):
+    // target under 1 µs.
+    let drill_look = roview_sim::Look {
+        drill: Some(roview_sim::DrillSpec {
+            name: "bench".into(),
+            depth_m: Some(5.0),
+            heading_deg: Some(0.0),
+            path_m: vec![
+                [0.0, -5.0, 0.0],
+                [0.0, -5.0, -10.0],
+                [10.0, -5.0, -10.0],
+                [10.0, -5.0, 0.0],
+                [0.0, -5.0, 0.0],
+            ],
+            station_m: Some([0.0, -5.0, 0.0]),
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let mut assessor = roview_dive::Assessor::new(&drill_look);
+    let row = s.step(&cmd).expect("a step");
+    c.bench_function("assessment/record_one_step_drill", |b| {
+        b.iter(|| assessor.record(black_box(&row), None))
+    });
     let mut d = dive(8_000_000);
     c.bench_function("dive/step_no_tether", |b| {
         b.iter(|| d.step(None, None).expect("no outputs to fail"))

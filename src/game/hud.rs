@@ -748,6 +748,21 @@ pub fn results(
                     }
                 });
             });
+            if let Some((drill, passed)) = &view.drill {
+                ui.separator();
+                let verdict = if *passed { "passed" } else { "not passed" };
+                ui.label(RichText::new(format!("{drill}: {verdict}")).strong());
+                egui::Grid::new("marks").striped(true).show(ui, |ui| {
+                    for m in &view.marks {
+                        ui.label(&m.metric);
+                        ui.label(&m.value);
+                        ui.label(&m.mark);
+                        let (word, colour) = if m.passed { ("pass", ACCENT) } else { ("fail", egui::Color32::from_rgb(248, 113, 113)) };
+                        ui.label(RichText::new(word).color(colour).strong());
+                        ui.end_row();
+                    }
+                });
+            }
             ui.separator();
             let shown = results_table(ui, view, &layout);
             if shown.is_some() {

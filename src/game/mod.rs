@@ -460,8 +460,13 @@ impl Game {
         let Some(results) = dive.dive.results() else {
             return;
         };
+        let assessment = dive
+            .dive
+            .finish(self.renderer.as_ref().map(|r| &r.renderer))
+            .ok()
+            .map(|r| r.assessment.saved());
         let (points, gallery) = (dive.dive.points(), dive.gallery());
-        self.open_results(&results, &points, &gallery, saved_to);
+        self.open_results(&results, &points, &gallery, saved_to, assessment.as_ref());
     }
 
     /// Shows a saved dive's results (`--results DIR`).
@@ -487,7 +492,13 @@ impl Game {
                 time_s: g.time_s,
             })
             .collect();
-        self.open_results(results, &points, &gallery, Some(dir.display().to_string()));
+        self.open_results(
+            results,
+            &points,
+            &gallery,
+            Some(dir.display().to_string()),
+            saved.assessment.as_ref(),
+        );
         Ok(())
     }
 
@@ -497,8 +508,18 @@ impl Game {
         points: &[(String, String)],
         gallery: &[roview_game::GalleryImage],
         saved_to: Option<String>,
+        assessment: Option<&roview_dive::SavedAssessment>,
     ) {
-        let view = ResultsView::new(results, points, gallery);
+        let mut view = ResultsView::new(results, points, gallery);
+        if let Some(a) = assessment.filter(|a| !a.thresholds.is_empty()) {
+            let marks = (a.thresholds.iter())
+                .map(|m| {
+                    roview_game::MarkRow::new(m.metric.name(), m.value, m.pass_below, m.pass_above, m.passed)
+                })
+                .collect();
+            let name = a.drill.clone().unwrap_or_else(|| "Drill".into());
+            view = view.with_marks(&name, a.passed.unwrap_or(false), marks);
+        }
         let thumbnails = match &self.egui {
             Some(layer) => gallery
                 .iter()

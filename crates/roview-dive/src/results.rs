@@ -128,6 +128,62 @@ pub struct SavedDive {
     /// The photographs.
     #[serde(default)]
     pub gallery: Vec<SavedImage>,
+    /// The assessment (absent in results written before dives had one).
+    #[serde(default)]
+    pub assessment: Option<SavedAssessment>,
+}
+
+/// A dive's assessment read back: its drill's marks as judged.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+pub struct SavedAssessment {
+    /// The drill's name.
+    #[serde(default)]
+    pub drill: Option<String>,
+    /// The marks.
+    #[serde(default)]
+    pub thresholds: Vec<SavedMark>,
+    /// Whether every mark passed.
+    #[serde(default)]
+    pub passed: Option<bool>,
+}
+
+/// One mark as judged.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct SavedMark {
+    /// Its metric.
+    pub metric: roview_sim::Metric,
+    /// Passes at or below.
+    #[serde(default)]
+    pub pass_below: Option<f64>,
+    /// Passes at or above.
+    #[serde(default)]
+    pub pass_above: Option<f64>,
+    /// The dive's value, when it had one.
+    #[serde(default)]
+    pub value: Option<f64>,
+    /// Whether it passed.
+    pub passed: bool,
+}
+
+impl Assessment {
+    /// The marks as the results screen shows them (the saved shape).
+    pub fn saved(&self) -> SavedAssessment {
+        SavedAssessment {
+            drill: self.drill.clone(),
+            thresholds: self
+                .thresholds
+                .iter()
+                .map(|j| SavedMark {
+                    metric: j.threshold.metric,
+                    pass_below: j.threshold.pass_below,
+                    pass_above: j.threshold.pass_above,
+                    value: j.value,
+                    passed: j.passed,
+                })
+                .collect(),
+            passed: self.passed,
+        }
+    }
 }
 
 /// One photograph of a saved dive.

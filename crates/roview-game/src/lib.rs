@@ -36,8 +36,8 @@ pub use input_map::{
     Action, Device, InputMapper, InputSettings, ReelHeld, control_guide, shape_axis,
 };
 pub use results_view::{
-    CaptureDetail, GalleryImage, GalleryTile, Headline, ImageSummary, PointRow, ResultsLayout,
-    ResultsView, mm_ss,
+    CaptureDetail, GalleryImage, GalleryTile, Headline, ImageSummary, MarkRow, PointRow,
+    ResultsLayout, ResultsView, mm_ss,
 };
 pub use screen::{Screen, ScreenEvent, Screens, Transition};
 pub use settings::{HudToggles, Settings, fouling_description};

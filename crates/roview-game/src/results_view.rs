@@ -105,6 +105,39 @@ pub struct ResultsView {
     pub rows: Vec<PointRow>,
     /// The dive's photographs, in the order given.
     pub gallery: Vec<GalleryTile>,
+    /// A drill's marks, judged (empty for a plain survey).
+    pub marks: Vec<MarkRow>,
+    /// The drill's name and whether every mark passed, when it had marks.
+    pub drill: Option<(String, bool)>,
+}
+
+/// One of a drill's marks on the results screen.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MarkRow {
+    /// The metric, as files name it ("depth_rms_m").
+    pub metric: String,
+    /// Its value, to three places ("—" when the dive had none).
+    pub value: String,
+    /// The mark ("≤ 0.5", "≥ 12").
+    pub mark: String,
+    /// Whether it passed.
+    pub passed: bool,
+}
+
+impl MarkRow {
+    /// A mark's row from what the assessment says of it.
+    pub fn new(metric: &str, value: Option<f64>, pass_below: Option<f64>, pass_above: Option<f64>, passed: bool) -> Self {
+        Self {
+            metric: metric.to_owned(),
+            value: value.map_or("—".to_owned(), |v| format!("{v:.3}")),
+            mark: match (pass_below, pass_above) {
+                (Some(b), _) => format!("≤ {b}"),
+                (_, Some(a)) => format!("≥ {a}"),
+                _ => String::new(),
+            },
+            passed,
+        }
+    }
 }
 
 impl ResultsView {
@@ -144,7 +177,16 @@ impl ResultsView {
             headline: headline(results),
             rows,
             gallery: gallery.iter().map(tile).collect(),
+            marks: Vec::new(),
+            drill: None,
         }
+    }
+
+    /// The view with a drill's marks (its name, whether all passed).
+    pub fn with_marks(mut self, drill: &str, passed: bool, marks: Vec<MarkRow>) -> Self {
+        self.drill = Some((drill.to_owned(), passed));
+        self.marks = marks;
+        self
     }
 }
 
@@ -570,5 +612,20 @@ mod tests {
         assert_eq!(d.time, "00:15");
         assert_eq!(d.score, new[0].score);
         assert_eq!(d.image.verdict, "sharp, well lit");
+    }
+}
+
+#[cfg(test)]
+mod mark_rows {
+    use super::MarkRow;
+
+    #[test]
+    fn a_marks_row_says_its_value_bound_and_verdict() {
+        let below = MarkRow::new("depth_rms_m", Some(0.31234), Some(0.5), None, true);
+        assert_eq!((below.value.as_str(), below.mark.as_str(), below.passed), ("0.312", "≤ 0.5", true));
+        let above = MarkRow::new("captured", Some(9.0), None, Some(12.0), false);
+        assert_eq!((above.value.as_str(), above.mark.as_str()), ("9.000", "≥ 12"));
+        let missing = MarkRow::new("path_rms_m", None, Some(1.0), None, false);
+        assert_eq!(missing.value, "—");
     }
 }
