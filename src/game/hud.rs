@@ -121,6 +121,8 @@ pub enum MenuChoice {
     Dive,
     /// Open the settings.
     Settings,
+    /// Show the trainee's progress.
+    Progress,
     /// Quit the game.
     Quit,
 }
@@ -177,6 +179,19 @@ pub fn menu(
                     .suffix(" kn")
                     .step_by(0.1),
             );
+            ui.add_space(4.0);
+            ui.horizontal(|ui| {
+                ui.label(RichText::new("Trainee").strong());
+                ui.add(
+                    egui::TextEdit::singleline(&mut settings.trainee)
+                        .hint_text("name: dives go into their record")
+                        .char_limit(roview_game::settings::TRAINEE_NAME_MAX_CHARS)
+                        .desired_width(200.0),
+                );
+                if ui.button("Progress").clicked() {
+                    choice = Some(MenuChoice::Progress);
+                }
+            });
             ui.add_space(10.0);
             ui.horizontal(|ui| {
                 let dive = egui::Button::new(RichText::new("Dive").size(20.0).strong())
@@ -757,7 +772,11 @@ pub fn results(
                         ui.label(&m.metric);
                         ui.label(&m.value);
                         ui.label(&m.mark);
-                        let (word, colour) = if m.passed { ("pass", ACCENT) } else { ("fail", egui::Color32::from_rgb(248, 113, 113)) };
+                        let (word, colour) = if m.passed {
+                            ("pass", ACCENT)
+                        } else {
+                            ("fail", egui::Color32::from_rgb(248, 113, 113))
+                        };
                         ui.label(RichText::new(word).color(colour).strong());
                         ui.end_row();
                     }

@@ -14,6 +14,7 @@ mod devices;
 mod dive;
 mod egui_layer;
 mod hud;
+mod progress;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -120,6 +121,8 @@ struct Game {
     /// When the results screen opened, for `next_dive_after_s`.
     results_since: Option<Instant>,
     results: Option<ResultsScreen>,
+    /// The launch menu's progress window, when open.
+    progress: Option<progress::ProgressPanel>,
     hud_visible: bool,
     /// The sonar's fan on the HUD (V), and its texture with the ping it
     /// shows.
@@ -227,6 +230,7 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
         dives,
         vessels,
         window: None,
+        progress: None,
         renderer: None,
         egui: None,
         screens: Screens::new(),
@@ -365,7 +369,11 @@ impl Game {
         let quality = self.settings.quality;
         match GameDive::start(scenario.clone(), dir, feed, quality) {
             Ok(mut dive) => {
-                dive.trainee = self.args.trainee.clone();
+                // The command line's trainee, else the launch menu's.
+                dive.trainee = self.args.trainee.clone().or_else(|| {
+                    let name = self.settings.trainee.trim();
+                    (!name.is_empty()).then(|| name.to_owned())
+                });
                 dive.heading_hold = self.settings.heading_hold;
                 self.input.release_all();
                 self.last_scenario = Some(scenario);
@@ -514,7 +522,13 @@ impl Game {
         if let Some(a) = assessment.filter(|a| !a.thresholds.is_empty()) {
             let marks = (a.thresholds.iter())
                 .map(|m| {
-                    roview_game::MarkRow::new(m.metric.name(), m.value, m.pass_below, m.pass_above, m.passed)
+                    roview_game::MarkRow::new(
+                        m.metric.name(),
+                        m.value,
+                        m.pass_below,
+                        m.pass_above,
+                        m.passed,
+                    )
                 })
                 .collect();
             let name = a.drill.clone().unwrap_or_else(|| "Drill".into());
@@ -893,6 +907,7 @@ impl Game {
         let settings = &mut self.settings;
         let vessels = &self.vessels;
         let hud_visible = self.hud_visible;
+        let progress = &mut self.progress;
         let mut results = self.results.as_mut();
         layer.run(&window, |ctx| {
             if settings_open {
@@ -911,9 +926,18 @@ impl Game {
                     event = match hud::menu(ctx, settings, vessels) {
                         Some(hud::MenuChoice::Dive) => Some(ScreenEvent::StartDive),
                         Some(hud::MenuChoice::Settings) => Some(ScreenEvent::OpenSettings),
+                        Some(hud::MenuChoice::Progress) => {
+                            *progress = Some(progress::ProgressPanel::load(&settings.trainee));
+                            None
+                        }
                         Some(hud::MenuChoice::Quit) => Some(ScreenEvent::Quit),
                         None => None,
                     };
+                    if let Some(panel) = progress.as_ref()
+                        && progress::window(ctx, panel)
+                    {
+                        *progress = None;
+                    }
                 }
                 Screen::Dive { paused } => {
                     if let Some(d) = &hud_data {

@@ -56,7 +56,8 @@ pub use plan::{PlanView, Trace, Track};
 pub use png_out::{write_png, write_rgba_png};
 pub use recorder::Recorder;
 pub use results::{
-    DiveResults, MAX_RESULTS_BYTES, Outcome, SavedAssessment, SavedDive, SavedDiveError, SavedImage, SavedMark,
+    DiveResults, MAX_RESULTS_BYTES, Outcome, SavedAssessment, SavedDive, SavedDiveError,
+    SavedImage, SavedMark,
 };
 pub use scene_builder::{CameraKind, FPV_AHEAD_M, FPV_FOV_Y_DEG, SceneBuilder, fpv_eye};
 pub use sensors::DiveSensors;

@@ -64,15 +64,13 @@ pub fn html(d: &ReportData<'_>) -> String {
     let _ = write!(
         out,
         "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>ROView dive report: {t}</title><style>{STYLE}</style></head><body>\
-         <h1>{t}</h1><p class=\"meta\">{source} · {outcome} · {time:.0} s simulated{water}</p>",
+         <h1>{t}</h1><p class=\"meta\">{source} · {outcome} · {time:.0} s simulated · {vis:.0} m visibility · LoF {lof}</p>",
         t = escape(&title),
         source = escape(&r.source),
         outcome = format!("{:?}", r.outcome).to_lowercase(),
         time = r.summary.sim_time_s,
-        water = format!(
-            " · {:.0} m visibility · LoF {}",
-            r.visibility_m, r.fouling_lof
-        ),
+        vis = r.visibility_m,
+        lof = r.fouling_lof,
     );
     if let Some(m) = &r.mission {
         let _ = write!(
@@ -92,9 +90,9 @@ pub fn html(d: &ReportData<'_>) -> String {
     }
     out += &gallery(d);
     let log = d.dir.join("inputs.log");
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<h2>Replay</h2><pre id=\"replay\">roview replay --log {} --out {}</pre></body></html>\n",
+        "<h2>Replay</h2><pre id=\"replay\">roview replay --log {} --out {}</pre></body></html>",
         escape(&log.display().to_string()),
         escape(&d.dir.join("replay").display().to_string())
     );

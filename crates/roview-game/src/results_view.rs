@@ -126,7 +126,13 @@ pub struct MarkRow {
 
 impl MarkRow {
     /// A mark's row from what the assessment says of it.
-    pub fn new(metric: &str, value: Option<f64>, pass_below: Option<f64>, pass_above: Option<f64>, passed: bool) -> Self {
+    pub fn new(
+        metric: &str,
+        value: Option<f64>,
+        pass_below: Option<f64>,
+        pass_above: Option<f64>,
+        passed: bool,
+    ) -> Self {
         Self {
             metric: metric.to_owned(),
             value: value.map_or("—".to_owned(), |v| format!("{v:.3}")),
@@ -622,9 +628,15 @@ mod mark_rows {
     #[test]
     fn a_marks_row_says_its_value_bound_and_verdict() {
         let below = MarkRow::new("depth_rms_m", Some(0.31234), Some(0.5), None, true);
-        assert_eq!((below.value.as_str(), below.mark.as_str(), below.passed), ("0.312", "≤ 0.5", true));
+        assert_eq!(
+            (below.value.as_str(), below.mark.as_str(), below.passed),
+            ("0.312", "≤ 0.5", true)
+        );
         let above = MarkRow::new("captured", Some(9.0), None, Some(12.0), false);
-        assert_eq!((above.value.as_str(), above.mark.as_str()), ("9.000", "≥ 12"));
+        assert_eq!(
+            (above.value.as_str(), above.mark.as_str()),
+            ("9.000", "≥ 12")
+        );
         let missing = MarkRow::new("path_rms_m", None, Some(1.0), None, false);
         assert_eq!(missing.value, "—");
     }

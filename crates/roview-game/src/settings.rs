@@ -88,7 +88,13 @@ pub struct Settings {
     pub muted: bool,
     /// HUD panels shown.
     pub hud: HudToggles,
+    /// Whose record the dives go into (the launch menu's trainee); empty:
+    /// nobody's.
+    pub trainee: String,
 }
+
+/// The longest trainee name, characters (the record's bound).
+pub const TRAINEE_NAME_MAX_CHARS: usize = 64;
 
 impl Default for Settings {
     fn default() -> Self {
@@ -106,6 +112,7 @@ impl Default for Settings {
             volume: 0.8,
             muted: false,
             hud: HudToggles::default(),
+            trainee: String::new(),
         }
     }
 }
@@ -175,6 +182,15 @@ impl Settings {
         if s.vessel.trim().is_empty() {
             warnings.push(format!("vessel is empty; using \"{}\"", defaults.vessel));
             s.vessel = defaults.vessel;
+        }
+        let name = s.trainee.trim();
+        if name.chars().count() > TRAINEE_NAME_MAX_CHARS || name.chars().any(char::is_control) {
+            warnings.push(format!(
+                "trainee: a name is at most {TRAINEE_NAME_MAX_CHARS} printable characters; cleared"
+            ));
+            s.trainee = String::new();
+        } else {
+            s.trainee = name.to_owned();
         }
         (s, warnings)
     }
