@@ -19,6 +19,15 @@ pub fn record_path() -> Option<PathBuf> {
         .map(|d| d.join("record.sqlite"))
 }
 
+/// The trainees the record knows, by name (none without a record).
+pub fn known_trainees() -> Vec<String> {
+    record_path()
+        .filter(|p| p.exists())
+        .and_then(|p| Record::open(&p).ok())
+        .and_then(|r| r.trainees().ok())
+        .unwrap_or_default()
+}
+
 /// Checks `--trainee NAME` as the record will.
 pub fn parse_trainee_name(s: &str) -> Result<String, String> {
     let name = s.trim();

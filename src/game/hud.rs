@@ -132,6 +132,7 @@ pub fn menu(
     ctx: &egui::Context,
     settings: &mut Settings,
     vessels: &[(String, String)],
+    trainees: &[String],
 ) -> Option<MenuChoice> {
     let mut choice = None;
     card("menu")
@@ -186,8 +187,19 @@ pub fn menu(
                     egui::TextEdit::singleline(&mut settings.trainee)
                         .hint_text("name: dives go into their record")
                         .char_limit(roview_game::settings::TRAINEE_NAME_MAX_CHARS)
-                        .desired_width(200.0),
+                        .desired_width(150.0),
                 );
+                // The trainees the record knows, to pick from.
+                if !trainees.is_empty() {
+                    egui::ComboBox::from_id_salt("trainees")
+                        .selected_text("known")
+                        .width(70.0)
+                        .show_ui(ui, |ui| {
+                            for name in trainees {
+                                ui.selectable_value(&mut settings.trainee, name.clone(), name);
+                            }
+                        });
+                }
                 if ui.button("Progress").clicked() {
                     choice = Some(MenuChoice::Progress);
                 }

@@ -123,6 +123,9 @@ struct Game {
     results: Option<ResultsScreen>,
     /// The launch menu's progress window, when open.
     progress: Option<progress::ProgressPanel>,
+    /// The trainees the record knows (the menu's picker), read at start
+    /// and after each dive.
+    trainees: Vec<String>,
     hud_visible: bool,
     /// The sonar's fan on the HUD (V), and its texture with the ping it
     /// shows.
@@ -231,6 +234,7 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
         vessels,
         window: None,
         progress: None,
+        trainees: crate::record_cmd::known_trainees(),
         renderer: None,
         egui: None,
         screens: Screens::new(),
@@ -465,6 +469,8 @@ impl Game {
                 None
             }
         };
+        // The dive may have added a trainee to the record.
+        self.trainees = crate::record_cmd::known_trainees();
         let Some(results) = dive.dive.results() else {
             return;
         };
@@ -908,6 +914,7 @@ impl Game {
         let vessels = &self.vessels;
         let hud_visible = self.hud_visible;
         let progress = &mut self.progress;
+        let trainees = &self.trainees;
         let mut results = self.results.as_mut();
         layer.run(&window, |ctx| {
             if settings_open {
@@ -923,7 +930,7 @@ impl Game {
                             .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 20.0))
                             .show(ctx, |ui| ui.label(egui::RichText::new(c).color(hud::WARN)));
                     }
-                    event = match hud::menu(ctx, settings, vessels) {
+                    event = match hud::menu(ctx, settings, vessels, trainees) {
                         Some(hud::MenuChoice::Dive) => Some(ScreenEvent::StartDive),
                         Some(hud::MenuChoice::Settings) => Some(ScreenEvent::OpenSettings),
                         Some(hud::MenuChoice::Progress) => {

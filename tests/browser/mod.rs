@@ -90,19 +90,7 @@ impl Browser {
     }
 
     pub fn text(&self, css: &str) -> String {
-        let found = self.post(
-            "/element",
-            serde_json::json!({"using": "css selector", "value": css}),
-        );
-        let id = found["value"]
-            .as_object()
-            .unwrap()
-            .values()
-            .next()
-            .unwrap()
-            .as_str()
-            .unwrap()
-            .to_string();
+        let id = self.element(css);
         self.get(&format!("/element/{id}/text"))["value"]
             .as_str()
             .unwrap()

@@ -85,14 +85,7 @@ impl Classroom {
             html: CLASSROOM_HTML.replace(TRAINEES_MARKER, &list),
             token: token.clone(),
         });
-        let listener = std::net::TcpListener::bind(bind)
-            .map_err(|source| StreamError::Bind { addr: bind, source })?;
-        listener
-            .set_nonblocking(true)
-            .map_err(|e| StreamError::Start(e.to_string()))?;
-        let addr = listener
-            .local_addr()
-            .map_err(|e| StreamError::Start(e.to_string()))?;
+        let (listener, addr) = crate::server::bind(bind)?;
         let app = Router::new()
             .route("/", get(serve_page))
             .route("/plan.js", get(crate::server::plan_js))

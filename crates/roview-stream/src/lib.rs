@@ -275,17 +275,7 @@ impl Stream {
             Some(t) => t.clone(),
             None => new_token()?,
         };
-        let listener =
-            std::net::TcpListener::bind(config.bind).map_err(|source| StreamError::Bind {
-                addr: config.bind,
-                source,
-            })?;
-        listener
-            .set_nonblocking(true)
-            .map_err(|e| StreamError::Start(e.to_string()))?;
-        let addr = listener
-            .local_addr()
-            .map_err(|e| StreamError::Start(e.to_string()))?;
+        let (listener, addr) = server::bind(config.bind)?;
         let shared = Arc::new(Shared {
             frames: watch::Sender::new(None),
             telemetry: watch::Sender::new(None),

@@ -438,19 +438,47 @@ async fn telemetry(
     State(shared): State<Arc<Shared>>,
     connection: Option<Extension<Connection>>,
 ) -> Response {
+    let events = telemetry_events(&shared);
+    event_stream(&shared, connection, events)
+}
+
+/// An event stream to one listener: a listener's slot held while it is
+/// open (503 when all are taken), exempt from the idle timeout, kept alive
+/// every 5 s.
+fn event_stream(
+    shared: &Shared,
+    connection: Option<Extension<Connection>>,
+    events: impl Stream<Item = Result<Event, Infallible>> + Send + 'static,
+) -> Response {
     let Ok(permit) = shared.listeners.clone().try_acquire_owned() else {
         return (StatusCode::SERVICE_UNAVAILABLE, "too many viewers\n").into_response();
     };
     let streaming = Streaming::on(connection);
-    let events = telemetry_events(&shared).map(move |e| {
+    let held = events.map(move |e| {
         let _held = (&permit, &streaming);
         e
     });
     no_cache(
-        Sse::new(events)
+        Sse::new(held)
             .keep_alive(KeepAlive::new().interval(Duration::from_secs(5)))
             .into_response(),
     )
+}
+
+/// Binds `addr` for a server (a taken port is reported here), non-blocking
+/// for tokio; the address bound (with the port chosen, if 0 was asked).
+pub(crate) fn bind(
+    addr: std::net::SocketAddr,
+) -> Result<(std::net::TcpListener, std::net::SocketAddr), StreamError> {
+    let listener =
+        std::net::TcpListener::bind(addr).map_err(|source| StreamError::Bind { addr, source })?;
+    listener
+        .set_nonblocking(true)
+        .map_err(|e| StreamError::Start(e.to_string()))?;
+    let bound = listener
+        .local_addr()
+        .map_err(|e| StreamError::Start(e.to_string()))?;
+    Ok((listener, bound))
 }
 
 fn telemetry_events(shared: &Shared) -> impl Stream<Item = Result<Event, Infallible>> + use<> {
@@ -510,22 +538,13 @@ async fn events(
     State(shared): State<Arc<Shared>>,
     connection: Option<Extension<Connection>>,
 ) -> Response {
-    let Ok(permit) = shared.listeners.clone().try_acquire_owned() else {
-        return (StatusCode::SERVICE_UNAVAILABLE, "too many viewers\n").into_response();
-    };
-    let streaming = Streaming::on(connection);
     let (kept, receiver) = shared.console.events_from_start();
     let live = tokio_stream::wrappers::BroadcastStream::new(receiver)
         .filter_map(|r| async move { r.ok() });
-    let all = stream::iter(kept).chain(live).map(move |json| {
-        let _held = (&permit, &streaming);
-        Ok::<_, Infallible>(Event::default().event("dive").data(json.as_str()))
-    });
-    no_cache(
-        Sse::new(all)
-            .keep_alive(KeepAlive::new().interval(Duration::from_secs(5)))
-            .into_response(),
-    )
+    let all = stream::iter(kept)
+        .chain(live)
+        .map(|json| Ok::<_, Infallible>(Event::default().event("dive").data(json.as_str())));
+    event_stream(&shared, connection, all)
 }
 
 /// The controls: the token always (the query's `token` or an
