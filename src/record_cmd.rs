@@ -56,7 +56,8 @@ pub fn save(results: &DiveResults, trainee: &str, folder: Option<&Path>) {
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs() as i64);
     let entry = results.record_entry(trainee, now, folder);
-    match Record::open(&path).and_then(|mut r| r.add(&entry)) {
+    let wait = std::time::Duration::from_secs(roview_record::BUSY_WAIT_S);
+    match roview_record::save_dive(&path, &entry, wait) {
         Ok(_) => tracing::info!("recorded in {}'s record ({})", trainee, path.display()),
         Err(e) => tracing::warn!("the dive is not in the record ({e}); its folder keeps it"),
     }

@@ -14,7 +14,7 @@ mod browser;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use browser::{Browser, tool};
 use roview_marine::{PerThruster, PilotParameters, ThrusterAllocation, VehicleParameters};
@@ -94,7 +94,9 @@ fn losing_a_thruster_from_the_console_couples_surge_into_yaw() {
     let browser = Browser::start(&dir.path().join("profile"));
     browser.post("/url", serde_json::json!({ "url": console }));
     // The page draws the plan as it comes (twice a second).
-    let started = Instant::now();
+    // Polled at most 150 times (30 s of the page's updates): a bounded
+    // wait, not a speed figure.
+    let mut polls = 0;
     let drawn = loop {
         let d = browser.execute(
             "const p = document.getElementById('plan').dataset; \
@@ -103,7 +105,8 @@ fn losing_a_thruster_from_the_console_couples_surge_into_yaw() {
         if d.is_array() && d[0].as_str().unwrap().parse::<f64>().unwrap() > 5.0 {
             break d;
         }
-        assert!(started.elapsed() < Duration::from_secs(30), "no plan drawn");
+        polls += 1;
+        assert!(polls < 150, "no plan drawn");
         std::thread::sleep(Duration::from_millis(200));
     };
     let num = |v: &serde_json::Value| v.as_str().unwrap().parse::<f64>().unwrap();
@@ -246,7 +249,7 @@ fn the_classroom_shows_each_trainees_run() {
         .to_string();
     let browser = Browser::start(&dir.path().join("profile"));
     browser.post("/url", serde_json::json!({ "url": url }));
-    let started = Instant::now();
+    let mut polls = 0;
     loop {
         let shown = browser.execute(
             "return [1, 2].map((k) => { const t = document.getElementById('trainee-' + k); \
@@ -261,10 +264,8 @@ fn the_classroom_shows_each_trainees_run() {
         if ready {
             break;
         }
-        assert!(
-            started.elapsed() < Duration::from_secs(20),
-            "the tiles show {shown}"
-        );
+        polls += 1;
+        assert!(polls < 70, "the tiles show {shown}");
         std::thread::sleep(Duration::from_millis(300));
     }
     let _ = classroom.kill();

@@ -10,7 +10,9 @@
 //!   warning and a fresh one made; a dive is never lost for it (and its
 //!   own folder is the caller's, untouched either way).
 //! - Several processes may write at once: WAL journalling and a 10 s busy
-//!   wait, each dive one transaction.
+//!   wait, each dive one transaction. A record still locked past the wait
+//!   (a writer stuck) is set aside too and the dive written to a fresh
+//!   one ([`save_dive`]): both files are kept.
 //!
 //! May depend on rusqlite (SQLite bundled), serde, thiserror and tracing;
 //! it takes plain rows and knows nothing of the sim.
@@ -167,11 +169,16 @@ impl Record {
     /// build's schema. A broken file is set aside and a fresh one made;
     /// [`Record::warnings`] says so.
     pub fn open(path: &Path) -> Result<Self, RecordError> {
+        Self::open_waiting(path, Duration::from_secs(BUSY_WAIT_S))
+    }
+
+    /// As [`Record::open`], waiting `wait` for other writers.
+    pub fn open_waiting(path: &Path, wait: Duration) -> Result<Self, RecordError> {
         if let Some(dir) = path.parent() {
             let _ = std::fs::create_dir_all(dir);
         }
         let mut warnings = Vec::new();
-        match Self::open_as_is(path) {
+        match Self::open_as_is(path, wait) {
             Ok(conn) => {
                 return Ok(Self {
                     path: path.into(),
@@ -194,7 +201,7 @@ impl Record {
                 warnings.push(warning);
             }
         }
-        match Self::open_as_is(path) {
+        match Self::open_as_is(path, wait) {
             Ok(conn) => Ok(Self {
                 path: path.into(),
                 conn,
@@ -207,10 +214,9 @@ impl Record {
         }
     }
 
-    fn open_as_is(path: &Path) -> Result<Connection, Broken> {
+    fn open_as_is(path: &Path, wait: Duration) -> Result<Connection, Broken> {
         let conn = Connection::open(path).map_err(Broken::from)?;
-        conn.busy_timeout(Duration::from_secs(BUSY_WAIT_S))
-            .map_err(Broken::from)?;
+        conn.busy_timeout(wait).map_err(Broken::from)?;
         // Reading the schema is the first touch of the file: a file that
         // is not a database fails here.
         let version: i64 = conn
@@ -379,6 +385,45 @@ impl Record {
     }
 }
 
+/// Adds `dive` to the record at `path`, waiting `wait` for other writers;
+/// a record locked past it is set aside (with a warning) and the dive
+/// written to a fresh one. The warnings of what was set aside.
+pub fn save_dive(
+    path: &Path,
+    dive: &DiveEntry,
+    wait: Duration,
+) -> Result<Vec<String>, RecordError> {
+    let first = Record::open_waiting(path, wait).and_then(|mut r| r.add(dive).map(|_| r.warnings));
+    match first {
+        Err(RecordError::Sqlite { source, .. }) if is_locked(&source) => {
+            let kept = set_aside(path).map_err(|source| RecordError::Aside {
+                path: path.display().to_string(),
+                source,
+            })?;
+            let warning = format!(
+                "{}: locked by another writer for over {:.1} s; kept as {} and a new record started",
+                path.display(),
+                wait.as_secs_f64(),
+                kept.display()
+            );
+            tracing::warn!("{warning}");
+            let mut r = Record::open_waiting(path, wait)?;
+            r.add(dive)?;
+            let mut warnings = vec![warning];
+            warnings.extend(r.warnings);
+            Ok(warnings)
+        }
+        other => other,
+    }
+}
+
+fn is_locked(e: &rusqlite::Error) -> bool {
+    matches!(
+        e.sqlite_error_code(),
+        Some(rusqlite::ErrorCode::DatabaseBusy | rusqlite::ErrorCode::DatabaseLocked)
+    )
+}
+
 /// Why a file could not be opened as it is.
 enum Broken {
     /// Another writer holds it past the wait: try later, do not touch it.
@@ -424,25 +469,31 @@ fn migrate(conn: &Connection) -> rusqlite::Result<()> {
     }
 }
 
-/// Renames `path` (and its WAL files) to the first free `.corrupt`,
-/// `.corrupt-1`, … name.
+/// Renames `path` to the first free `.corrupt`, `.corrupt-1`, … name, its
+/// WAL and shared-memory files with it (a locked record's last commits may
+/// still be in its WAL: they go along, not away).
 fn set_aside(path: &Path) -> std::io::Result<PathBuf> {
+    let with = |p: &Path, suffix: &str| {
+        let mut name = p.as_os_str().to_owned();
+        name.push(suffix);
+        PathBuf::from(name)
+    };
     for n in 0u32..10_000 {
-        let mut name = path.as_os_str().to_owned();
-        name.push(if n == 0 {
+        let suffix = if n == 0 {
             ".corrupt".to_string()
         } else {
             format!(".corrupt-{n}")
-        });
-        let candidate = PathBuf::from(name);
+        };
+        let candidate = with(path, &suffix);
         if std::fs::symlink_metadata(&candidate).is_ok() {
             continue;
         }
         std::fs::rename(path, &candidate)?;
-        for suffix in ["-wal", "-shm"] {
-            let mut side = path.as_os_str().to_owned();
-            side.push(suffix);
-            let _ = std::fs::remove_file(PathBuf::from(side));
+        for side in ["-wal", "-shm"] {
+            let from = with(path, side);
+            if from.exists() {
+                std::fs::rename(&from, with(&candidate, side))?;
+            }
         }
         return Ok(candidate);
     }

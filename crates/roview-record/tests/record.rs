@@ -3,7 +3,7 @@
 //! one made and the dive still saved; writers at once lose nothing; a
 //! bad entry is refused with a reason.
 
-use roview_record::{DiveEntry, MetricEntry, Record, SCHEMA_VERSION};
+use roview_record::{DiveEntry, MetricEntry, Record, SCHEMA_VERSION, save_dive};
 
 fn dive(trainee: &str, k: i64) -> DiveEntry {
     DiveEntry {
@@ -165,4 +165,34 @@ fn a_bad_entry_is_refused_with_a_reason() {
     nan.metrics[0].value = f64::NAN;
     assert!(r.add(&nan).unwrap_err().to_string().contains("depth_rms_m"));
     assert!(r.dives(None).unwrap().is_empty());
+}
+
+#[test]
+fn a_record_locked_past_the_wait_is_set_aside_and_the_dive_saved() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("record.sqlite");
+    Record::open(&path).unwrap().add(&dive("Ada", 0)).unwrap();
+    // A writer that never lets go.
+    let stuck = rusqlite::Connection::open(&path).unwrap();
+    stuck.execute_batch("BEGIN EXCLUSIVE;").unwrap();
+    let warnings = save_dive(
+        &path,
+        &dive("Brunel", 1),
+        std::time::Duration::from_millis(200),
+    )
+    .unwrap();
+    assert!(
+        warnings[0].contains("locked") && warnings[0].contains("record.sqlite.corrupt"),
+        "{warnings:?}"
+    );
+    drop(stuck);
+    let fresh = Record::open(&path).unwrap();
+    assert_eq!(fresh.dives(None).unwrap().len(), 1);
+    assert_eq!(fresh.dives(None).unwrap()[0].trainee, "Brunel");
+    let kept = Record::open(&dir.path().join("record.sqlite.corrupt")).unwrap();
+    assert_eq!(
+        kept.dives(None).unwrap()[0].trainee,
+        "Ada",
+        "the locked record is kept whole"
+    );
 }
