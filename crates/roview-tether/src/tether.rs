@@ -447,8 +447,9 @@ impl Tether {
             if (s + 1) % segment_every == 0 || s + 1 == n_sub {
                 self.collide_segments(obstacles, coefficients.radius_m);
             }
+            let inv_h = 1.0 / h;
             for i in 1..last {
-                self.vel[i] = (self.pos[i] - self.prev[i]) / h;
+                self.vel[i] = (self.pos[i] - self.prev[i]) * inv_h;
             }
             match self.params.solver {
                 // As the logs recorded with it ran: explicit, per substep.
@@ -468,6 +469,11 @@ impl Tether {
     /// local tangent; implicit in the velocity, so stable for any substep.
     fn predict(&mut self, k: &Coefficients, h: f64) {
         let last = self.pos.len() - 1;
+        // Per unit speed: the implicit drag's factor is 1 / (1 + a |v|).
+        let (a_normal, a_tangential) = (
+            h * k.normal_drag * k.inv_mass,
+            h * k.tangential_drag * k.inv_mass,
+        );
         for i in 1..last {
             let weight = if self.wet[i] {
                 k.wet_weight_n
@@ -476,12 +482,19 @@ impl Tether {
             };
             let mut v = self.vel[i] - DVec3::Y * (weight * k.inv_mass * h);
             if self.wet[i] {
-                let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize_or_zero();
+                // The component along the chord to the neighbours, by the
+                // chord itself (no normalising: one division, no root).
+                let chord = self.pos[i + 1] - self.pos[i - 1];
+                let chord_sq = chord.length_squared();
                 let rel = v - self.water[i];
-                let vt = tangent * rel.dot(tangent);
+                let vt = if chord_sq > 0.0 {
+                    chord * (rel.dot(chord) / chord_sq)
+                } else {
+                    DVec3::ZERO
+                };
                 let vn = rel - vt;
-                let vn = vn / (1.0 + h * k.normal_drag * vn.length() * k.inv_mass);
-                let vt = vt / (1.0 + h * k.tangential_drag * vt.length() * k.inv_mass);
+                let vn = vn * (1.0 / (1.0 + a_normal * vn.length()));
+                let vt = vt * (1.0 / (1.0 + a_tangential * vt.length()));
                 v = self.water[i] + vn + vt;
             }
             self.vel[i] = v;
