@@ -765,11 +765,21 @@ pub fn results(
         .fixed_size(vec2(layout.card_width_px, 0.0))
         .show(ctx, |ui| {
             let h = &view.headline;
+            // A dive without a survey (an open-water drill) has no grade,
+            // score, components or photographs: only its time and marks.
+            let surveyed = !view.rows.is_empty();
             ui.horizontal(|ui| {
-                ui.label(RichText::new(h.grade).size(56.0).strong().color(ACCENT));
+                if surveyed {
+                    ui.label(RichText::new(h.grade).size(56.0).strong().color(ACCENT));
+                }
                 ui.vertical(|ui| {
-                    ui.label(RichText::new(format!("Score {}", h.score)).size(22.0));
-                    ui.label(format!("Coverage {} · dive {}", h.coverage, h.dive_time));
+                    if surveyed {
+                        ui.label(RichText::new(format!("Score {}", h.score)).size(22.0));
+                        ui.label(format!("Coverage {} · dive {}", h.coverage, h.dive_time));
+                    } else {
+                        ui.label(RichText::new("Dive over").size(22.0));
+                        ui.label(format!("dive {}", h.dive_time));
+                    }
                     if let Some(dir) = saved_to {
                         ui.label(RichText::new(format!("Saved to {dir}")).small().weak());
                     }
@@ -794,13 +804,17 @@ pub fn results(
                     }
                 });
             }
-            ui.separator();
-            let shown = results_table(ui, view, &layout);
-            if shown.is_some() {
-                *table_rows_shown = shown;
+            if surveyed {
+                ui.separator();
+                let shown = results_table(ui, view, &layout);
+                if shown.is_some() {
+                    *table_rows_shown = shown;
+                }
             }
             ui.separator();
-            ui.label(RichText::new("Gallery (click to enlarge)").strong());
+            if !view.gallery.is_empty() {
+                ui.label(RichText::new("Gallery (click to enlarge)").strong());
+            }
             egui::ScrollArea::horizontal().show(ui, |ui| {
                 ui.horizontal(|ui| {
                     for (i, (tex, tile)) in thumbnails.iter().zip(&view.gallery).enumerate() {

@@ -471,16 +471,24 @@ impl Game {
         };
         // The dive may have added a trainee to the record.
         self.trainees = crate::record_cmd::known_trainees();
-        let Some(results) = dive.dive.results() else {
-            return;
-        };
-        let assessment = dive
+        // A dive without a survey (an open-water drill) still gets its
+        // results screen: the time and the drill's marks.
+        let survey = dive.dive.results();
+        let finished = dive
             .dive
             .finish(self.renderer.as_ref().map(|r| &r.renderer))
-            .ok()
-            .map(|r| r.assessment.saved());
+            .ok();
+        let assessment = finished.as_ref().map(|r| r.assessment.saved());
+        let dive_s = finished.map_or(0.0, |r| r.summary.sim_time_s);
         let (points, gallery) = (dive.dive.points(), dive.gallery());
-        self.open_results(&results, &points, &gallery, saved_to, assessment.as_ref());
+        self.open_results(
+            survey.as_ref(),
+            dive_s,
+            &points,
+            &gallery,
+            saved_to,
+            assessment.as_ref(),
+        );
     }
 
     /// Shows a saved dive's results (`--results DIR`).
@@ -507,7 +515,8 @@ impl Game {
             })
             .collect();
         self.open_results(
-            results,
+            Some(results),
+            results.dive_s,
             &points,
             &gallery,
             Some(dir.display().to_string()),
@@ -518,13 +527,17 @@ impl Game {
 
     fn open_results(
         &mut self,
-        results: &roview_mission::MissionResults,
+        survey: Option<&roview_mission::MissionResults>,
+        dive_s: f64,
         points: &[(String, String)],
         gallery: &[roview_game::GalleryImage],
         saved_to: Option<String>,
         assessment: Option<&roview_dive::SavedAssessment>,
     ) {
-        let mut view = ResultsView::new(results, points, gallery);
+        let mut view = match survey {
+            Some(results) => ResultsView::new(results, points, gallery),
+            None => ResultsView::without_survey(dive_s),
+        };
         if let Some(a) = assessment.filter(|a| !a.thresholds.is_empty()) {
             let marks = (a.thresholds.iter())
                 .map(|m| {

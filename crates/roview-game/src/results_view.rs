@@ -188,6 +188,24 @@ impl ResultsView {
         }
     }
 
+    /// The view of a dive without a survey (an open-water drill): no
+    /// grade, score or points, the dive's time; its marks are added with
+    /// [`ResultsView::with_marks`].
+    pub fn without_survey(dive_s: f64) -> ResultsView {
+        ResultsView {
+            headline: Headline {
+                grade: "–",
+                score: "no survey".to_owned(),
+                coverage: "–".to_owned(),
+                dive_time: mm_ss(dive_s),
+            },
+            rows: Vec::new(),
+            gallery: Vec::new(),
+            marks: Vec::new(),
+            drill: None,
+        }
+    }
+
     /// The view with a drill's marks (its name, whether all passed).
     pub fn with_marks(mut self, drill: &str, passed: bool, marks: Vec<MarkRow>) -> Self {
         self.drill = Some((drill.to_owned(), passed));
@@ -624,6 +642,25 @@ mod tests {
 #[cfg(test)]
 mod mark_rows {
     use super::MarkRow;
+
+    #[test]
+    fn a_dive_without_a_survey_still_has_a_results_view_with_its_marks() {
+        let view = super::ResultsView::without_survey(125.4).with_marks(
+            "Fly the box",
+            false,
+            vec![MarkRow::new(
+                "depth_rms_m",
+                Some(1.2),
+                Some(0.5),
+                None,
+                false,
+            )],
+        );
+        assert_eq!(view.headline.dive_time, super::mm_ss(125.4));
+        assert!(view.rows.is_empty() && view.gallery.is_empty());
+        assert_eq!(view.drill, Some(("Fly the box".to_owned(), false)));
+        assert_eq!(view.marks.len(), 1);
+    }
 
     #[test]
     fn a_marks_row_says_its_value_bound_and_verdict() {
