@@ -4,11 +4,14 @@
 //! A [`Dive`] owns the [`Sim`](roview_sim::Sim), where its commands come
 //! from (a log's schedule, the survey autopilot, or the pilot's command
 //! handed in each frame), the [`Survey`], the [`Recorder`] (`inputs.log`
-//! as it goes, `telemetry.csv`), the [`SceneBuilder`], the [`Gallery`],
-//! the results (`results.json`, one schema), the vehicle's
-//! [`DiveSensors`] (depth, DVL and USBL always, the imaging sonar when
-//! asked), the [`Lesson`] (faults in force, the event list) and an
-//! optional [`StreamFeed`]. It is stepped one fixed step at a time
+//! as it goes, `telemetry.csv`, `events.jsonl`), the [`SceneBuilder`], the
+//! [`Gallery`], the results (`results.json`, one schema, with the
+//! [`Assessor`]'s metrics and a drill's marks), `report.html`
+//! ([`report`]), the vehicle's [`DiveSensors`] (depth, DVL and USBL
+//! always, the imaging sonar when asked), the [`Lesson`] (faults in force,
+//! the event list) and an optional [`StreamFeed`] (the picture, the
+//! telemetry, the console's plan from [`plan`], the instructor's controls
+//! taken back as input). It is stepped one fixed step at a time
 //! ([`Dive::step`]) or by a frame of wall time through the one catch-up
 //! loop ([`Dive::advance`], [`FixedStepClock`]). `roview headless`,
 //! `replay`, `render`, `view` and the game all drive it, and keep only
