@@ -1,6 +1,7 @@
 //! The ROView world: the Fossen vehicle hosted on a rapier3d rigid body in
-//! the ocean, advanced in fixed steps by commands, with telemetry, scenario
-//! files and a command log that replays bit for bit.
+//! the ocean, advanced in fixed steps by commands (faults included:
+//! [`fault`]), with telemetry, contacts, scenario files (a drill's track
+//! and marks: [`drill`]) and a command log that replays bit for bit.
 //!
 //! May depend on roview-marine, roview-ocean, roview-tether, rapier3d,
 //! parry3d, glam and nalgebra
