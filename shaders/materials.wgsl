@@ -63,6 +63,15 @@ fn detail(period_m: f32, fp: f32) -> f32 {
     return smoothstep(1.0, 3.0, period_m / max(fp, 1e-5));
 }
 
+// The same for value noise sampled at `cells_per_m`: its features are a
+// cell across and its shortest period two cells (the lattice's own
+// Nyquist limit), so it is a pattern of period 2 / cells_per_m. (Passing
+// the cell as the period faded the paint's grain and the slime's flecks
+// out at 3 m, where a pixel still carries them.)
+fn noise_detail(cells_per_m: f32, fp: f32) -> f32 {
+    return detail(2.0 / cells_per_m, fp);
+}
+
 // fbm2, or without FINE_DETAIL its first two octaves (the third, a
 // quarter of the first's period, re-weighted onto the second).
 fn fbm2_q(p: vec2<f32>) -> f32 {
@@ -149,7 +158,7 @@ fn hull_plating(world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32, fp: f32) -
     let fx = world.x / FRAME_M;
     slope.x += 0.035 * sin(2.0 * PI * fx) * detail(FRAME_M, fp) * select(1.0, 0.4, abs(n.y) > 0.75);
     // The paint's own orange peel and the slight waviness of the plates.
-    let peel = detail(0.03, fp);
+    let peel = noise_detail(31.0, fp);
     slope += (vec2<f32>(fine_noise2(c.uv * 31.0), fine_noise2(c.uv * 31.0 + 9.1)) - 0.5) * 0.12 * peel;
     let bead = max(1.0 - smoothstep(0.3 * BEAD_M, 0.6 * BEAD_M, s.seam), 1.0 - smoothstep(0.3 * BEAD_M, 0.6 * BEAD_M, s.butt));
 
@@ -157,8 +166,8 @@ fn hull_plating(world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32, fp: f32) -
     // painted and touched up on its own), the brush's and the runs'
     // streaks, and a fine speckle, faded with the footprint.
     let mottle = fbm2_q(c.uv * vec2<f32>(0.9, 1.4)) - 0.5;
-    let runs = (fine_noise2(vec2<f32>(c.uv.x * 26.0, c.uv.y * 0.9)) - 0.5) * detail(0.04, fp);
-    let grain = (fine_noise2(c.uv * 95.0) - 0.5) * detail(0.011, fp) + (fine_noise2(c.uv * 23.0 + 3.3) - 0.5) * detail(0.045, fp);
+    let runs = (fine_noise2(vec2<f32>(c.uv.x * 26.0, c.uv.y * 0.9)) - 0.5) * noise_detail(26.0, fp);
+    let grain = (fine_noise2(c.uv * 95.0) - 0.5) * noise_detail(95.0, fp) + (fine_noise2(c.uv * 23.0 + 3.3) - 0.5) * noise_detail(23.0, fp);
     let tone = 1.0 + 0.35 * mottle + 0.12 * (s.plate - 0.5) + 0.12 * runs + 0.35 * grain;
     var albedo: vec3<f32>;
     var rough = 0.75;
@@ -197,7 +206,7 @@ fn hull_plating(world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32, fp: f32) -
     // fittings: long thin runs, fading over half a metre.
     let streaks = fine_noise2(vec2<f32>(c.uv.x * 40.0, c.uv.y * 1.1)) * noise2(vec2<f32>(c.uv.x * 9.0, c.uv.y * 0.6 + 4.0));
     let source = exp(-s.below_seam / 0.4) * 0.8 + exp(-s.butt / 0.04) * 0.6 + niche * 0.6;
-    let rust = smoothstep(0.28, 0.55, streaks) * clamp(source, 0.0, 1.0) * select(1.0, 0.0, n.y > 0.6) * detail(0.03, fp);
+    let rust = smoothstep(0.28, 0.55, streaks) * clamp(source, 0.0, 1.0) * select(1.0, 0.0, n.y > 0.6) * noise_detail(40.0, fp);
     albedo = mix(albedo, vec3<f32>(0.3, 0.12, 0.045), 0.75 * rust);
     out.albedo = albedo;
     out.normal = tilt(n, c, slope);
@@ -214,7 +223,7 @@ fn fitting(material: u32, world: vec3<f32>, n: vec3<f32>, c: Chart, fp: f32) -> 
     out.specular = 1.0;
     out.occlusion = 1.0;
     out.normal = n;
-    let grain = (noise2(c.uv * 60.0) - 0.5) * detail(0.017, fp);
+    let grain = (noise2(c.uv * 60.0) - 0.5) * noise_detail(60.0, fp);
     let mottle = fbm2_q(c.uv * 3.0) - 0.5;
     if (material == 9u) {
         // Nickel-aluminium bronze, tarnished to brown with brighter
@@ -223,7 +232,7 @@ fn fitting(material: u32, world: vec3<f32>, n: vec3<f32>, c: Chart, fp: f32) -> 
         out.roughness = 0.35 + 0.2 * mottle;
     } else if (material == 10u) {
         // A zinc anode: pale grey, pitted as it wastes away.
-        let pits = smoothstep(0.65, 0.8, noise2(c.uv * 45.0)) * detail(0.022, fp);
+        let pits = smoothstep(0.65, 0.8, noise2(c.uv * 45.0)) * noise_detail(45.0, fp);
         out.albedo = vec3<f32>(0.5, 0.5, 0.48) * (0.9 + 0.4 * mottle + 0.5 * grain) * (1.0 - 0.5 * pits);
         out.roughness = 0.7;
         out.normal = tilt(n, c, (vec2<f32>(noise2(c.uv * 45.0 + 2.0), noise2(c.uv * 45.0 + 7.0)) - 0.5) * 0.6 * pits);
@@ -255,13 +264,13 @@ fn growth(world: vec3<f32>, niche: f32, depth: f32) -> f32 {
 fn slime(s: Surface, world: vec3<f32>, c: Chart, lof: f32, fp: f32) -> Surface {
     var out = s;
     let film = fbm2_q(c.uv * vec2<f32>(0.9, 0.6) + 11.0);
-    let runs = noise2(vec2<f32>(c.uv.x * 9.0, c.uv.y * 0.8)) * detail(0.1, fp);
+    let runs = noise2(vec2<f32>(c.uv.x * 9.0, c.uv.y * 0.8)) * noise_detail(9.0, fp);
     // A biofilm is not a smooth coat: diatom colonies and trapped silt
     // fleck it at the centimetre scale, which is what tells slime from
     // paint at a few metres.
     // Three rotated octaves (fbm2) so no grid shows, the finest faded
     // with the footprint.
-    let fleck = (fbm2_q(c.uv * 34.0 + 5.0) - 0.5) * detail(0.02, fp);
+    let fleck = (fbm2_q(c.uv * 34.0 + 5.0) - 0.5) * noise_detail(34.0, fp);
     let amount = clamp((0.3 + 0.12 * min(lof, 4.0)) * (0.55 + 0.9 * film + 0.3 * runs), 0.0, 0.85) * (1.0 + 0.3 * fleck);
     let tone = mix(vec3<f32>(0.13, 0.14, 0.06), vec3<f32>(0.2, 0.15, 0.07), noise2(c.uv * 0.5 + 3.0)) * (1.0 + 0.9 * fleck);
     out.albedo = mix(s.albedo, tone, amount);
@@ -279,7 +288,8 @@ fn weed(s: Surface, c: Chart, n: vec3<f32>, depth: f32, fp: f32) -> Surface {
     let fresh = mix(vec3<f32>(0.12, 0.24, 0.05), vec3<f32>(0.2, 0.17, 0.06), clamp(depth / 3.0, 0.0, 1.0));
     let turf = mix(s.albedo, fresh * 0.35, 0.8);
     let t = normalize(c.t - n * dot(c.t, n));
-    let fibres_seen = detail(0.008, fp);
+    // Three fibres across a tuft 3–5 cm wide: a period of about 1.2 cm.
+    let fibres_seen = detail(0.012, fp);
     var cover = 0.0;
     var across = 0.0;
     var shade = 1.0;
@@ -360,7 +370,10 @@ fn barnacles(s: Surface, c: Chart, n: vec3<f32>, density: f32, fp: f32) -> Surfa
             out.albedo = mix(vec3<f32>(0.05, 0.05, 0.045), vec3<f32>(0.25, 0.23, 0.2), smoothstep(0.04, 0.0, abs(offset.x) / radius) * 0.5);
             out.occlusion = 0.4;
         } else {
-            out.albedo = vec3<f32>(0.68, 0.66, 0.58) * ridges * (0.85 + 0.3 * hash2(centre));
+            // White calcareous wall plates (calcite and aragonite reflect
+            // over 0.8; a live shell's film creams them), the grooves
+            // between their ribs shaded, each shell its own age's tone.
+            out.albedo = vec3<f32>(0.8, 0.78, 0.7) * ridges * (0.85 + 0.3 * hash2(centre));
             out.occlusion = mix(0.7, 1.0, rho);
         }
         out.normal = tilt(n, c, -radial * 1.3 * seen);
@@ -479,7 +492,7 @@ fn seabed(world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
     let mud = vec3<f32>(0.2, 0.185, 0.15);
     let sand = vec3<f32>(0.42, 0.38, 0.29);
     let patches = fbm2_q(uv * 0.6) - 0.5;
-    var albedo = mix(mud, sand, sandy) * (1.0 + 0.5 * patches + 0.35 * (noise2(uv * 14.0) - 0.5) * detail(0.07, fp));
+    var albedo = mix(mud, sand, sandy) * (1.0 + 0.5 * patches + 0.35 * (noise2(uv * 14.0) - 0.5) * noise_detail(14.0, fp));
     // Organic film in the mud's hollows.
     albedo = mix(albedo, vec3<f32>(0.1, 0.11, 0.07), 0.5 * smoothstep(0.6, 0.8, fbm2_q(uv * 0.35 + 7.0)) * (1.0 - sandy));
     var slope = vec2<f32>(0.0);
@@ -530,7 +543,7 @@ fn concrete(world: vec3<f32>, n: vec3<f32>, c: Chart, fp: f32) -> Surface {
     out.specular = 1.0;
     out.occlusion = 1.0;
     let h = world.y - frame.attenuation.w;
-    let aggregate = (noise2(c.uv * 70.0) - 0.5) * detail(0.014, fp) + (noise2(c.uv * 18.0 + 5.0) - 0.5) * detail(0.055, fp);
+    let aggregate = (noise2(c.uv * 70.0) - 0.5) * noise_detail(70.0, fp) + (noise2(c.uv * 18.0 + 5.0) - 0.5) * noise_detail(18.0, fp);
     let mottle = fbm2_q(c.uv * 0.8) - 0.5;
     var albedo = vec3<f32>(0.42, 0.41, 0.38) * (1.0 + 0.5 * mottle + 0.6 * aggregate);
     // Formwork joints: a shallow groove, a little darker.
@@ -576,7 +589,7 @@ fn plain(material: u32, world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
     out.emission = vec3<f32>(0.0);
     out.occlusion = 1.0;
     out.roughness = 0.6;
-    let grain = (noise(world * 60.0) - 0.5) * detail(0.017, fp);
+    let grain = (noise(world * 60.0) - 0.5) * noise_detail(60.0, fp);
     switch material {
         case 3u: { out.albedo = vec3<f32>(0.04, 0.04, 0.04) * (1.0 + grain); out.roughness = 0.7; }   // rubber
         case 5u: { out.albedo = vec3<f32>(0.0); out.specular = 0.0; out.roughness = 0.95; }         // the calibration black

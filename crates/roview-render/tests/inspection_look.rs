@@ -142,7 +142,6 @@ fn mean_over(frame: &Frame, mask: &[bool]) -> [f64; 3] {
 }
 
 #[test]
-#[ignore = "issue 18 not met yet: 1.98 grey levels of the 2.2 asked (docs/rendering.md)"]
 fn hull_plating_at_3_m_shows_three_times_the_detail_it_had() {
     let r = Renderer::new_headless().expect("a graphics adapter");
     let s = beside_hull(&tug(), 3.0, 3, 15.0);
