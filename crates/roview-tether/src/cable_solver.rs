@@ -124,7 +124,7 @@ impl DirectChainSolver {
                 self.normal.push(DVec3::ZERO);
                 self.rhs.push(0.0);
             } else {
-                self.normal.push(d / len);
+                self.normal.push(d * (1.0 / len));
                 self.rhs.push(-(len - k.link(j).0));
             }
         }
@@ -142,8 +142,9 @@ impl DirectChainSolver {
             } else {
                 0.0
             };
-            let upper = off / pivot;
-            let rhs = (self.rhs[j] - prev_off * prev_rhs) / pivot;
+            let inv_pivot = 1.0 / pivot;
+            let upper = off * inv_pivot;
+            let rhs = (self.rhs[j] - prev_off * prev_rhs) * inv_pivot;
             self.upper.push(upper);
             self.rhs[j] = rhs;
             (prev_upper, prev_rhs, prev_off) = (upper, rhs, off);

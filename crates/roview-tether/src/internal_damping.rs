@@ -36,8 +36,9 @@ pub(crate) struct ImplicitDamping {
     /// Free nodes the factorisation is for, and its c.
     free: usize,
     c: f64,
-    /// D of L D Lᵀ.
+    /// D of L D Lᵀ, and its reciprocals (the solve multiplies).
     d: Vec<f64>,
+    inv_d: Vec<f64>,
     /// L's first and second subdiagonals: `l1[i]` = L(i+1, i),
     /// `l2[i]` = L(i+2, i).
     l1: Vec<f64>,
@@ -55,6 +56,7 @@ impl ImplicitDamping {
         self.free = free;
         self.c = c;
         self.d.clear();
+        self.inv_d.clear();
         self.l1.clear();
         self.l2.clear();
         let m = free;
@@ -72,9 +74,11 @@ impl ImplicitDamping {
             let d_i = diagonal(i) - l1_prev * l1_prev * d_prev - l2_prev2 * l2_prev2 * d_prev2;
             let b = if i + 1 < m { -4.0 * c } else { 0.0 };
             let e = if i + 2 < m { c } else { 0.0 };
+            let inv = 1.0 / d_i;
             self.d.push(d_i);
-            self.l1.push((b - l2_prev * l1_prev * d_prev) / d_i);
-            self.l2.push(e / d_i);
+            self.inv_d.push(inv);
+            self.l1.push((b - l2_prev * l1_prev * d_prev) * inv);
+            self.l2.push(e * inv);
         }
     }
 
@@ -98,8 +102,13 @@ impl ImplicitDamping {
             }
             s
         };
+        // T g is zero but within a node of the ends.
         self.x.clear();
-        for i in 0..m {
+        self.x.extend_from_slice(&vel[1..last]);
+        for i in [0, 1, m.saturating_sub(2), m.saturating_sub(1)] {
+            if i >= m {
+                continue;
+            }
             let mut t_g = -2.0 * g(i);
             if i >= 1 {
                 t_g += g(i - 1);
@@ -107,7 +116,7 @@ impl ImplicitDamping {
             if i + 1 < m {
                 t_g += g(i + 1);
             }
-            self.x.push(vel[i + 1] - c * t_g);
+            self.x[i] = vel[i + 1] - c * t_g;
         }
         // L y = r, then D z = y, then Lᵀ x = z.
         for i in 0..m {
@@ -121,7 +130,7 @@ impl ImplicitDamping {
             self.x[i] = y;
         }
         for i in (0..m).rev() {
-            let mut x = self.x[i] / self.d[i];
+            let mut x = self.x[i] * self.inv_d[i];
             if i + 1 < m {
                 x -= self.l1[i] * self.x[i + 1];
             }

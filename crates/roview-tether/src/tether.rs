@@ -37,12 +37,20 @@ const ROUTE_EVERY_STEPS: usize = 12;
 /// planes.
 const CONTACT_MARGIN_M: f64 = 0.02;
 
-/// Most segment contact passes a step: 4, one every 4 of 16 substeps, or
-/// every substep when there are 4 or fewer. The pass is a capsule query
-/// per link; a cable dragged round a pile at 1 m/s slid through it when
-/// the pass ran once in 16 substeps, and at every one of 16 substeps it
-/// cost more than the rest of the solver.
+/// Most segment contact passes a step: 4, one every 4 of 16 substeps,
+/// and never more often than every second substep (one pass a step at
+/// the direct solver's 2). The pass is a capsule query per link; a cable
+/// dragged round a pile at 1 m/s slid through it when the pass ran once
+/// in 16 Gauss–Seidel substeps, and at every one of 16 it cost more than
+/// the rest of the solver. At 2 substeps the two passes were a sixth of
+/// the tethered sim step's instructions; one at the end of the step
+/// holds every snag, wrap and accuracy test as two did (at the vehicle's
+/// 1.5 m/s a node moves 6 mm a step, against piles 5 cm across and up).
 const SEGMENT_CONTACT_PASSES: usize = 4;
+
+/// Substeps between segment passes, at least (see
+/// [`SEGMENT_CONTACT_PASSES`]).
+const SEGMENT_CONTACT_MIN_EVERY: usize = 2;
 
 /// One surface a node must stay outside of this step: `normal · p ≥ offset_m`.
 #[derive(Clone, Copy, Debug)]
@@ -433,7 +441,7 @@ impl Tether {
         let coefficients = Coefficients::of(&self.params, self.link_m, self.first_link_m, h);
         self.find_contacts(obstacles, dt_s, coefficients.radius_m);
         let mut tension_sum = 0.0;
-        let segment_every = (n_sub / SEGMENT_CONTACT_PASSES).max(1);
+        let segment_every = (n_sub / SEGMENT_CONTACT_PASSES).max(SEGMENT_CONTACT_MIN_EVERY);
         if self.params.solver == CableSolver::Direct && last >= 2 {
             let c = self.params.internal_damping * h / (8.0 * REFERENCE_SUBSTEP_S);
             self.implicit_damping.factor(last - 1, c);
