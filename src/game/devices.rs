@@ -25,6 +25,7 @@ pub fn key_of(physical: PhysicalKey) -> Key {
         KeyCode::KeyL => Key::L,
         KeyCode::KeyH => Key::H,
         KeyCode::KeyG => Key::G,
+        KeyCode::KeyT => Key::T,
         KeyCode::KeyV => Key::V,
         KeyCode::KeyB => Key::B,
         KeyCode::BracketLeft => Key::BracketLeft,

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use roview_dive::{CameraKind, Control, Dive, DiveEvents, DiveSetup, StreamFeed};
 use roview_game::{GalleryImage, InputMapper, ReelHeld};
-use roview_marine::YawMode;
+use roview_marine::{HeaveMode, YawMode};
 use roview_render::{Quality, RenderScene, Renderer};
 use roview_sim::{Command, Lamps, Reel, Scenario};
 
@@ -23,6 +23,8 @@ pub struct GameDive {
     pub dive: Dive,
     /// Heading hold at neutral yaw stick (the pilot's switch).
     pub heading_hold: bool,
+    /// Depth hold at neutral heave stick (the pilot's switch).
+    pub depth_hold: bool,
     /// The lamps (the pilot's switch; a command, so the survey and a
     /// replay see them).
     pub lamps: Lamps,
@@ -56,6 +58,7 @@ impl GameDive {
         Ok(Self {
             lamps: Lamps::lit(scenario.render.lights),
             heading_hold: true,
+            depth_hold: true,
             camera: CameraKind::Chase,
             trainee: None,
             dive,
@@ -76,6 +79,11 @@ impl GameDive {
                 YawMode::HeadingHold
             } else {
                 YawMode::RateOnly
+            },
+            heave_mode: if self.depth_hold {
+                HeaveMode::DepthHold
+            } else {
+                HeaveMode::Manual
             },
             lamps: self.lamps,
             ..Command::default()

@@ -327,6 +327,10 @@ pub struct HudData {
     /// Heading hold: `None` off, `Some(None)` on and waiting for the turn
     /// to settle, `Some(Some(deg))` holding that heading.
     pub heading_hold: Option<Option<f64>>,
+    /// Depth hold: `None` off, `Some(None)` on and waiting for the climb
+    /// or descent to stop (or the stick in use), `Some(Some(m))` holding
+    /// that depth.
+    pub depth_hold: Option<Option<f64>>,
     /// The deployment splash: its age, s, and where it is on screen
     /// (x, y in −1..1, right and up; its depth along the view, m).
     pub splash: Option<(f64, f32, f32, f32)>,
@@ -404,6 +408,12 @@ pub fn hud(ctx: &egui::Context, d: &HudData, show: &HudToggles, visible: bool) {
                     Some(Some(deg)) => format!("{deg:03.0}°"),
                 };
                 row(ui, "Heading hold", hold);
+                let depth = match d.depth_hold {
+                    None => "off".to_owned(),
+                    Some(None) => "on".to_owned(),
+                    Some(Some(m)) => format!("{m:.1} m"),
+                };
+                row(ui, "Depth hold", depth);
             });
     }
     if show.mission {

@@ -379,6 +379,7 @@ impl Game {
                     (!name.is_empty()).then(|| name.to_owned())
                 });
                 dive.heading_hold = self.settings.heading_hold;
+                dive.depth_hold = self.settings.depth_hold;
                 self.input.release_all();
                 self.last_scenario = Some(scenario);
                 self.dive = Some(dive);
@@ -612,6 +613,12 @@ impl Game {
                 self.settings.heading_hold = !self.settings.heading_hold;
                 if let Some(d) = self.dive.as_mut() {
                     d.heading_hold = self.settings.heading_hold;
+                }
+            }
+            Action::ToggleDepthHold => {
+                self.settings.depth_hold = !self.settings.depth_hold;
+                if let Some(d) = self.dive.as_mut() {
+                    d.depth_hold = self.settings.depth_hold;
                 }
             }
             Action::NextCamera => {
@@ -914,6 +921,7 @@ impl Game {
                         .held_heading_rad()
                         .map(roview_sim::frames::heading_deg_from_yaw)
                 }),
+                depth_hold: g.depth_hold.then(|| d.sim().held_depth_m()),
                 splash: d.splash().and_then(|(age, at)| {
                     let (x, y, depth) = view.project(at)?;
                     Some((age, x, y, depth))

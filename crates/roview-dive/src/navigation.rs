@@ -140,12 +140,11 @@ impl Navigation {
         // The compass (the AHRS's heading, every step) and the depth
         // sensor read the truth plus any drift the instructor set.
         let (_, _, psi) = state.euler_rad();
-        let compass_error_rad = faults.compass_drift.map_or(0.0, |d| d.at(t_s));
         self.compass_deg = Some(roview_sim::frames::heading_deg_from_yaw(
-            psi + compass_error_rad,
+            psi + faults.compass_error_rad(t_s),
         ));
         if step.is_multiple_of(self.depth_every_steps) {
-            let depth_m = -state.position_m.y + faults.depth_drift.map_or(0.0, |d| d.at(t_s));
+            let depth_m = faults.sensed_depth_m(-state.position_m.y, t_s);
             self.depth_m = Some(self.depth.read(depth_m, self.seed ^ DEPTH_SEED_KEY, step));
         }
         if step.is_multiple_of(self.dvl_every_steps) {

@@ -47,6 +47,8 @@ pub enum Key {
     H,
     /// Heading hold.
     G,
+    /// Depth hold.
+    T,
     /// The sonar's fan on the HUD.
     V,
     /// The sonar fan's size.

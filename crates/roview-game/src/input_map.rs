@@ -102,6 +102,8 @@ pub enum Action {
     CentreTilt,
     /// Heading hold on or off.
     ToggleHeadingHold,
+    /// Depth hold on or off.
+    ToggleDepthHold,
     /// The imaging sonar's fan on the HUD, or off.
     ToggleSonar,
     /// The sonar fan's next size on the HUD.
@@ -387,6 +389,7 @@ fn key_action(key: Key) -> Option<Action> {
         Key::Down => Action::TiltDown,
         Key::Home => Action::CentreTilt,
         Key::G => Action::ToggleHeadingHold,
+        Key::T => Action::ToggleDepthHold,
         Key::V => Action::ToggleSonar,
         Key::B => Action::SonarSize,
         Key::BracketLeft => Action::SonarRangeIn,
@@ -410,6 +413,7 @@ fn button_action(button: GamepadButton) -> Option<Action> {
         GamepadButton::DPadDown => Action::TiltDown,
         GamepadButton::RightThumb => Action::CentreTilt,
         GamepadButton::LeftThumb => Action::ToggleHeadingHold,
+        GamepadButton::East => Action::ToggleDepthHold,
         GamepadButton::DPadRight => Action::ToggleSonar,
         GamepadButton::DPadLeft => Action::SonarRangeCycle,
         _ => return None,
@@ -457,6 +461,7 @@ pub fn control_guide(device: &Device) -> Vec<(&'static str, &'static str)> {
             ("Space", "capture"),
             ("L", "lights"),
             ("G", "heading hold"),
+            ("T", "depth hold"),
             ("V / B", "sonar / its size"),
             ("[ / ]", "sonar range"),
             ("- / =", "sonar gain"),
@@ -474,6 +479,7 @@ pub fn control_guide(device: &Device) -> Vec<(&'static str, &'static str)> {
             ("A", "capture"),
             ("Y", "lights"),
             ("Left stick click", "heading hold"),
+            ("B", "depth hold"),
             ("D-pad right / left", "sonar / its range"),
             ("RB / LB", "pay out / reel in tether"),
             ("X", "next camera"),
@@ -647,6 +653,7 @@ mod tests {
             (Key::Minus, Action::SonarGainDown),
             (Key::Equal, Action::SonarGainUp),
             (Key::G, Action::ToggleHeadingHold),
+            (Key::T, Action::ToggleDepthHold),
         ];
         for (k, action) in cases {
             assert_eq!(m.handle(&key(k, true)), vec![action], "{k:?}");
@@ -675,13 +682,17 @@ mod tests {
             (GamepadButton::DPadDown, Action::TiltDown),
             (GamepadButton::RightThumb, Action::CentreTilt),
             (GamepadButton::LeftThumb, Action::ToggleHeadingHold),
+            (GamepadButton::East, Action::ToggleDepthHold),
         ];
         for (b, action) in cases {
             assert_eq!(m.handle(&button(b, true)), vec![action], "{b:?}");
             assert!(m.handle(&button(b, true)).is_empty(), "{b:?} held");
             m.handle(&button(b, false));
         }
-        assert!(m.handle(&button(GamepadButton::East, true)).is_empty());
+        assert!(
+            m.handle(&button(GamepadButton::LeftTrigger, true))
+                .is_empty()
+        );
     }
 
     #[test]

@@ -82,6 +82,11 @@ pub struct Settings {
     /// fly (the vehicle keeps the heading it settled on against current);
     /// off leaves only the rate damping, and the heading wanders.
     pub heading_hold: bool,
+    /// Depth hold at neutral heave stick: on, as inspection ROVs' pilots
+    /// mostly fly (the vehicle stays at the depth it stopped at against
+    /// its slight negative trim); off, a released stick leaves the
+    /// vehicle to settle, sinking gently.
+    pub depth_hold: bool,
     /// Master volume, 0–1: 0.8, leaving headroom.
     pub volume: f64,
     /// Sound off.
@@ -109,6 +114,7 @@ impl Default for Settings {
             dead_zone: 0.1,
             squared_response: true,
             heading_hold: true,
+            depth_hold: true,
             volume: 0.8,
             muted: false,
             hud: HudToggles::default(),

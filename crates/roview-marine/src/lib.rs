@@ -27,7 +27,10 @@ pub mod vehicle_parameters;
 
 pub use actuator::Actuator;
 pub use mss::{gvect, hmtrx, m2c, rigid_body_mass_matrix, rzyx, smtrx, tzyx};
-pub use pilot_law::{PilotLaw, PilotObservation, PilotParameters, Sticks, YawMode, surface_fade};
+pub use pilot_law::{
+    DEPTH_HOLD_RADPS, DEPTH_LOCK_RATE_MPS, HeaveMode, PilotLaw, PilotObservation, PilotParameters,
+    Sticks, YawMode, surface_fade,
+};
 pub use thrusters::{PerThruster, THRUSTER_COUNT, ThrusterAllocation};
 pub use vehicle_model::{FLAT_DOFS, ModelInput, VehicleModel};
 pub use vehicle_parameters::{

@@ -41,6 +41,37 @@ pub enum YawMode {
     RateOnly,
 }
 
+/// How the heave axis behaves with the heave stick at neutral.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeaveMode {
+    /// No thrust: the vehicle coasts and settles on its trim (the paper's
+    /// reference vehicle is 2% heavy, so it sinks gently), the paper's
+    /// law and the default.
+    #[default]
+    Manual,
+    /// The depth the vehicle stops at when the stick is released is held
+    /// against its trim and the water, as the depth hold of inspection
+    /// ROVs' autopilots does (ArduSub's Depth Hold, the mode most of their
+    /// pilots fly in), on the pressure sensor's depth.
+    DepthHold,
+}
+
+/// Depth hold's loop: three poles at this rate, rad/s, `(s + ω)³` on the
+/// heave axis's effective mass: 1.5 rad/s, half the heading hold's rate
+/// with the heave thrusters' 0.15 s lag well outside it.
+pub const DEPTH_HOLD_RADPS: f64 = 1.5;
+
+/// Heave rate below which a released stick's climb or descent counts as
+/// stopped and depth hold locks the depth there, m/s: 0.1 (the
+/// reference vehicle sinks at 0.2 m/s on its trim, so the hold brakes
+/// that first).
+pub const DEPTH_LOCK_RATE_MPS: f64 = 0.1;
+
+/// The most steady heave thrust depth hold's integral may ask for, N:
+/// a vehicle held against the seabed or under a hull does not wind it up.
+const DEPTH_INTEGRAL_LIMIT_N: f64 = 20.0;
+
 /// Tunables of the pilot law. Gains are per controlled axis in the order
 /// (u, v, w, r).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -138,6 +169,9 @@ pub struct PilotObservation {
     pub top_depth_m: f64,
     /// Heading ψ, rad (the compass).
     pub heading_rad: f64,
+    /// The pressure sensor's depth of the vehicle below mean sea level,
+    /// m (what depth hold holds).
+    pub depth_m: f64,
 }
 
 /// The stateful control law: stick filter plus velocity tracking with drag
@@ -151,6 +185,8 @@ pub struct PilotLaw {
     filtered: [f64; 4],
     held_heading_rad: Option<f64>,
     heading_integral: f64,
+    held_depth_m: Option<f64>,
+    depth_integral: f64,
 }
 
 impl PilotLaw {
@@ -161,7 +197,14 @@ impl PilotLaw {
             filtered: [0.0; 4],
             held_heading_rad: None,
             heading_integral: 0.0,
+            held_depth_m: None,
+            depth_integral: 0.0,
         }
+    }
+
+    /// The depth depth hold is holding, m, if it holds one.
+    pub fn held_depth_m(&self) -> Option<f64> {
+        self.held_depth_m
     }
 
     /// The heading heading hold is holding, rad, if it holds one.
@@ -192,7 +235,7 @@ impl PilotLaw {
     pub fn step(
         &mut self,
         sticks: &Sticks,
-        yaw_mode: YawMode,
+        (yaw_mode, heave_mode): (YawMode, HeaveMode),
         observation: &PilotObservation,
         vehicle: &VehicleParameters,
         dt_s: f64,
@@ -240,6 +283,7 @@ impl PilotLaw {
         }
         let fade_depth_m = p.surface_fade_depth_m;
         tau_c[5] += self.hold_heading(raw[3], yaw_mode, observation, dt_s);
+        tau_c[2] += self.hold_depth(raw[2], heave_mode, observation, vehicle, dt_s);
         // Upward heave (negative Z) fades as the top nears the surface.
         if tau_c[2] < 0.0 {
             tau_c[2] *= surface_fade(observation.top_depth_m, fade_depth_m);
@@ -281,6 +325,45 @@ impl PilotLaw {
         let limit = 20.0 / k_i.max(1e-9);
         self.heading_integral = (self.heading_integral + error * dt_s).clamp(-limit, limit);
         k_psi * error + k_i * self.heading_integral
+    }
+
+    /// Depth hold's heave force (Fossen Z, + down): none while the pilot
+    /// heaves or in [`HeaveMode::Manual`]; with the stick released, the
+    /// rate damped and the trim taken out until the climb or descent has
+    /// stopped, then a PID on the error to the depth it stopped at. The
+    /// gains place `(s + ω)³` on the axis's effective mass (ω =
+    /// [`DEPTH_HOLD_RADPS`]); the trim, B − W, is fed forward, and the
+    /// integral takes out what the trim's error and the water push.
+    fn hold_depth(
+        &mut self,
+        heave_stick: f64,
+        heave_mode: HeaveMode,
+        observation: &PilotObservation,
+        vehicle: &VehicleParameters,
+        dt_s: f64,
+    ) -> f64 {
+        if heave_stick != 0.0 || heave_mode == HeaveMode::Manual {
+            self.held_depth_m = None;
+            self.depth_integral = 0.0;
+            return 0.0;
+        }
+        let w = observation.nu_r[2];
+        let m = vehicle.effective_mass()[2];
+        let omega = DEPTH_HOLD_RADPS;
+        let (k_p, k_i, k_d) = (3.0 * omega * omega * m, omega.powi(3) * m, 3.0 * omega * m);
+        let trim = vehicle.buoyancy_n - vehicle.weight_n;
+        let held = match self.held_depth_m {
+            Some(d) => d,
+            None if w.abs() < DEPTH_LOCK_RATE_MPS => {
+                self.held_depth_m = Some(observation.depth_m);
+                observation.depth_m
+            }
+            None => return trim - k_d * w,
+        };
+        let error = held - observation.depth_m;
+        let limit = DEPTH_INTEGRAL_LIMIT_N / k_i;
+        self.depth_integral = (self.depth_integral + error * dt_s).clamp(-limit, limit);
+        trim + k_p * error + k_i * self.depth_integral - k_d * w
     }
 
     /// The final safety clamp on the velocity through the water: each

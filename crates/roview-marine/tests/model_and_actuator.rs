@@ -5,8 +5,8 @@
 
 use nalgebra::Vector6;
 use roview_marine::{
-    Actuator, ModelInput, PilotLaw, PilotObservation, PilotParameters, Sticks, VehicleModel,
-    VehicleParameters, YawMode, surface_fade,
+    Actuator, HeaveMode, ModelInput, PilotLaw, PilotObservation, PilotParameters, Sticks,
+    VehicleModel, VehicleParameters, YawMode, surface_fade,
 };
 
 /// Integrates the flat model from rest with constant thrust, RK4.
@@ -136,6 +136,7 @@ fn observation(nu_r: Vector6<f64>) -> PilotObservation {
         nu_r,
         top_depth_m: 5.0,
         heading_rad: 0.0,
+        depth_m: 5.2,
     }
 }
 
@@ -152,7 +153,7 @@ fn stick_filter_and_squared_response() {
     for _ in 0..72 {
         law.step(
             &full,
-            YawMode::HeadingHold,
+            (YawMode::HeadingHold, HeaveMode::Manual),
             &observation(Vector6::zeros()),
             &p,
             dt,
@@ -169,7 +170,7 @@ fn stick_filter_and_squared_response() {
     for _ in 0..2400 {
         law.step(
             &half,
-            YawMode::HeadingHold,
+            (YawMode::HeadingHold, HeaveMode::Manual),
             &observation(Vector6::zeros()),
             &p,
             dt,
@@ -193,7 +194,13 @@ fn feed_forward_holds_the_commanded_speed_exactly() {
     for _ in 0..4800 {
         let c = law.commanded_velocity();
         let nu = Vector6::new(c[0], c[1], c[2], 0.0, 0.0, c[3]);
-        tau = law.step(&full, YawMode::HeadingHold, &observation(nu), &p, dt);
+        tau = law.step(
+            &full,
+            (YawMode::HeadingHold, HeaveMode::Manual),
+            &observation(nu),
+            &p,
+            dt,
+        );
     }
     let c = law.commanded_velocity();
     assert!((c[0] - 1.5).abs() < 1e-9 && (c[1] + 1.125).abs() < 1e-9);
@@ -217,7 +224,7 @@ fn released_stick_never_brakes() {
     for _ in 0..2400 {
         law.step(
             &full,
-            YawMode::HeadingHold,
+            (YawMode::HeadingHold, HeaveMode::Manual),
             &observation(Vector6::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0)),
             &p,
             dt,
@@ -229,7 +236,7 @@ fn released_stick_never_brakes() {
         let u = 1.5 * (-(i as f64) * dt / 2.0).exp();
         let tau = law.step(
             &Sticks::default(),
-            YawMode::HeadingHold,
+            (YawMode::HeadingHold, HeaveMode::Manual),
             &observation(Vector6::new(u, 0.0, 0.0, 0.0, 0.0, 0.0)),
             &p,
             dt,
@@ -239,7 +246,7 @@ fn released_stick_never_brakes() {
     // A residual yaw rate is damped at idle.
     let tau = law.step(
         &Sticks::default(),
-        YawMode::HeadingHold,
+        (YawMode::HeadingHold, HeaveMode::Manual),
         &observation(Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.2)),
         &p,
         dt,
@@ -264,11 +271,12 @@ fn upward_heave_fades_near_the_surface() {
         for _ in 0..480 {
             tau = law.step(
                 &up,
-                YawMode::HeadingHold,
+                (YawMode::HeadingHold, HeaveMode::Manual),
                 &PilotObservation {
                     nu_r: Vector6::zeros(),
                     top_depth_m: depth,
                     heading_rad: 0.0,
+                    depth_m: depth + 0.15,
                 },
                 &p,
                 1.0 / 240.0,
@@ -293,7 +301,13 @@ fn at_neutral_stick_no_thrust_turns_or_drives_the_vehicle() {
     };
     let moving = observation(Vector6::new(1.5, 0.3, 0.1, 0.0, 0.0, 0.4));
     for _ in 0..480 {
-        let tau = law.step(&yaw_only, YawMode::HeadingHold, &moving, &p, 1.0 / 240.0);
+        let tau = law.step(
+            &yaw_only,
+            (YawMode::HeadingHold, HeaveMode::Manual),
+            &moving,
+            &p,
+            1.0 / 240.0,
+        );
         assert_eq!((tau[0], tau[1], tau[2]), (0.0, 0.0, 0.0), "{tau}");
         assert!(tau[5] != 0.0);
     }
@@ -310,7 +324,7 @@ fn heading_hold_pulls_back_to_the_heading_it_locked() {
     let dt = 1.0 / 240.0;
     law.step(
         &Sticks::default(),
-        YawMode::HeadingHold,
+        (YawMode::HeadingHold, HeaveMode::Manual),
         &still(1.0),
         &p,
         dt,
@@ -319,7 +333,7 @@ fn heading_hold_pulls_back_to_the_heading_it_locked() {
     // Pushed 0.1 rad to starboard, it turns back to port (negative N)...
     let tau = law.step(
         &Sticks::default(),
-        YawMode::HeadingHold,
+        (YawMode::HeadingHold, HeaveMode::Manual),
         &still(1.1),
         &p,
         dt,
@@ -329,14 +343,14 @@ fn heading_hold_pulls_back_to_the_heading_it_locked() {
     let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
     law.step(
         &Sticks::default(),
-        YawMode::HeadingHold,
+        (YawMode::HeadingHold, HeaveMode::Manual),
         &still(3.1),
         &p,
         dt,
     );
     let tau = law.step(
         &Sticks::default(),
-        YawMode::HeadingHold,
+        (YawMode::HeadingHold, HeaveMode::Manual),
         &still(-3.1),
         &p,
         dt,
@@ -345,8 +359,154 @@ fn heading_hold_pulls_back_to_the_heading_it_locked() {
     // ...but in rate-only mode a still vehicle gets nothing.
     let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
     for psi in [1.0, 1.1] {
-        let tau = law.step(&Sticks::default(), YawMode::RateOnly, &still(psi), &p, dt);
+        let tau = law.step(
+            &Sticks::default(),
+            (YawMode::RateOnly, HeaveMode::Manual),
+            &still(psi),
+            &p,
+            dt,
+        );
         assert_eq!(tau[5], 0.0);
     }
     assert_eq!(law.held_heading_rad(), None);
+}
+
+/// The heave axis in closed loop: the law, the thrusters' lag and the flat
+/// model at 240 Hz from `depth_m` descending at `w_mps`, the heave stick
+/// at `stick` for the first `stick_s`, then released, with `push_n` of
+/// extra downward force (a tether's pull, a downwelling) from `push_from_s`.
+/// Returns the depth each second and the law.
+fn fly_heave(
+    mode: HeaveMode,
+    (depth_m, w_mps): (f64, f64),
+    (stick, stick_s): (f64, f64),
+    (push_n, push_from_s): (f64, f64),
+    seconds: f64,
+) -> (Vec<f64>, PilotLaw) {
+    let p = VehicleParameters::roview();
+    let model = VehicleModel::new(p.clone());
+    let mut act = Actuator::new(&p);
+    let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
+    let dt = 1.0 / 240.0;
+    let (mut z, mut nu) = (depth_m, Vector6::new(0.0, 0.0, w_mps, 0.0, 0.0, 0.0));
+    let mut depths = Vec::new();
+    for i in 0..(seconds / dt) as usize {
+        let t = i as f64 * dt;
+        let sticks = Sticks {
+            heave: if t < stick_s { stick } else { 0.0 },
+            ..Default::default()
+        };
+        let observation = PilotObservation {
+            depth_m: z,
+            top_depth_m: z - 0.15,
+            ..observation(nu)
+        };
+        let tau_c = law.step(&sticks, (YawMode::HeadingHold, mode), &observation, &p, dt);
+        let mut tau = act.step(&tau_c, dt);
+        if t >= push_from_s {
+            tau[2] += push_n;
+        }
+        nu += model.acceleration_flat(&ModelInput::submerged(nu, tau)) * dt;
+        z += nu[2] * dt;
+        if i % 240 == 0 {
+            depths.push(z);
+        }
+    }
+    (depths, law)
+}
+
+/// The reference vehicle is 2% heavy: hands off it sinks at its terminal
+/// rate (about 0.2 m/s), and depth hold is what keeps it where the pilot
+/// left it. Released at full descent (1.4 m/s), the hold brakes, locks
+/// where the descent stopped (within a metre of the release) and holds it
+/// within 5 cm for a minute.
+#[test]
+fn depth_hold_keeps_the_depth_a_released_stick_left() {
+    let (manual, _) = fly_heave(HeaveMode::Manual, (5.0, 0.0), (0.0, 0.0), (0.0, 1e9), 60.0);
+    assert!(
+        manual[59] - manual[0] > 8.0,
+        "hands off it sinks: {:?}",
+        &manual[..5]
+    );
+    let (held, law) = fly_heave(
+        HeaveMode::DepthHold,
+        (5.0, 1.4),
+        (-1.0, 2.0),
+        (0.0, 1e9),
+        62.0,
+    );
+    let locked = law.held_depth_m().expect("locked");
+    let released_at = held[2];
+    assert!(
+        (locked - released_at).abs() < 1.0,
+        "locked {locked:.2} m, released at {released_at:.2} m"
+    );
+    for (s, d) in held.iter().enumerate().skip(12) {
+        assert!(
+            (d - locked).abs() < 0.05,
+            "{d:.3} m at {s} s, held {locked:.3}"
+        );
+    }
+}
+
+/// A steady push (10 N down, five times the trim's error) is taken out by
+/// the integral: back within 3 cm of the held depth 20 s on, never more
+/// than 25 cm off on the way.
+#[test]
+fn depth_hold_takes_out_a_steady_push() {
+    let (depths, law) = fly_heave(
+        HeaveMode::DepthHold,
+        (6.0, 0.0),
+        (0.0, 0.0),
+        (10.0, 10.0),
+        40.0,
+    );
+    let held = law.held_depth_m().expect("locked");
+    assert!(
+        (held - 6.0).abs() < 0.01,
+        "locked at once from rest: {held}"
+    );
+    let worst = depths.iter().map(|d| (d - held).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.25, "worst {worst:.3} m off");
+    assert!(
+        (depths[39] - held).abs() < 0.03,
+        "{:.3} m at 39 s",
+        depths[39]
+    );
+}
+
+/// The pilot's stick always wins: heaving releases the hold (and its
+/// integral), and letting go locks the new depth.
+#[test]
+fn heaving_releases_depth_hold_and_letting_go_locks_anew() {
+    let p = VehicleParameters::roview();
+    let mut law = PilotLaw::new(PilotParameters::for_vehicle(&p));
+    let at = |depth_m: f64, w: f64| PilotObservation {
+        depth_m,
+        ..observation(Vector6::new(0.0, 0.0, w, 0.0, 0.0, 0.0))
+    };
+    let modes = (YawMode::HeadingHold, HeaveMode::DepthHold);
+    let dt = 1.0 / 240.0;
+    law.step(&Sticks::default(), modes, &at(4.0, 0.0), &p, dt);
+    assert_eq!(law.held_depth_m(), Some(4.0));
+    let up = Sticks {
+        heave: 0.5,
+        ..Default::default()
+    };
+    law.step(&up, modes, &at(3.5, -0.5), &p, dt);
+    assert_eq!(law.held_depth_m(), None, "the stick releases it");
+    // Released while still rising: no lock until the climb has stopped.
+    law.step(&Sticks::default(), modes, &at(3.0, -0.5), &p, dt);
+    assert_eq!(law.held_depth_m(), None);
+    law.step(&Sticks::default(), modes, &at(2.9, -0.05), &p, dt);
+    assert_eq!(law.held_depth_m(), Some(2.9));
+    // Manual mode holds nothing.
+    law.step(
+        &Sticks::default(),
+        (YawMode::HeadingHold, HeaveMode::Manual),
+        &at(2.9, 0.0),
+        &p,
+        dt,
+    );
+    assert_eq!(law.held_depth_m(), None);
 }

@@ -1,7 +1,7 @@
 //! What the pilot (or a scenario, or a replay) asks of the simulation at a
 //! step boundary.
 
-use roview_marine::{Sticks, YawMode};
+use roview_marine::{HeaveMode, Sticks, YawMode};
 
 use crate::fault::FaultState;
 use roview_tether::Reel;
@@ -36,6 +36,10 @@ pub struct Command {
     /// default) or only damp the rotation.
     #[serde(default, skip_serializing_if = "is_heading_hold")]
     pub yaw_mode: YawMode,
+    /// What the heave axis does at neutral stick: nothing (the default:
+    /// the vehicle settles on its trim) or hold the depth.
+    #[serde(default, skip_serializing_if = "is_manual")]
+    pub heave_mode: HeaveMode,
     /// The vehicle's lamps this step. The physics ignores them; they are
     /// a command so that what the survey scores (the light on a target),
     /// what is drawn and what a replay captures all agree.
@@ -78,6 +82,10 @@ impl Lamps {
 
 fn is_heading_hold(mode: &YawMode) -> bool {
     *mode == YawMode::HeadingHold
+}
+
+fn is_manual(mode: &HeaveMode) -> bool {
+    *mode == HeaveMode::Manual
 }
 
 fn is_zero(x: &f64) -> bool {

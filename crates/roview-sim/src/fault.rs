@@ -256,6 +256,17 @@ impl Default for FaultState {
 }
 
 impl FaultState {
+    /// What the pressure sensor reads at `t_s`, m: the vehicle's depth
+    /// below mean sea level plus the drift an instructor set (the HUD's
+    /// depth, and the depth depth hold holds).
+    pub fn sensed_depth_m(&self, true_depth_m: f64, t_s: f64) -> f64 {
+        true_depth_m + self.depth_drift.map_or(0.0, |d| d.at(t_s))
+    }
+
+    /// The compass's error at `t_s`, rad (the drift an instructor set).
+    pub fn compass_error_rad(&self, t_s: f64) -> f64 {
+        self.compass_drift.map_or(0.0, |d| d.at(t_s))
+    }
     /// No fault at all.
     pub fn is_sound(&self) -> bool {
         *self == Self::default()

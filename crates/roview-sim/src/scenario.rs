@@ -23,7 +23,7 @@
 use std::path::Path;
 
 use glam::DVec3;
-use roview_marine::{PilotParameters, Sticks, VehicleParameters, YawMode};
+use roview_marine::{HeaveMode, PilotParameters, Sticks, VehicleParameters, YawMode};
 use roview_ocean::{Current, Ocean, Quality, SeaPreset};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
@@ -86,6 +86,9 @@ pub struct InputPoint {
     pub camera_tilt_deg: f64,
     /// Heading hold at neutral yaw stick (default on).
     pub heading_hold: bool,
+    /// Depth hold at neutral heave stick (default off: the vehicle settles
+    /// on its trim).
+    pub depth_hold: bool,
     /// The lamps from this input on: `lights` where the input sets it,
     /// else the previous input's (the first input's default is
     /// `[render] lights`), because a pilot's lamp switch stays where it
@@ -355,6 +358,7 @@ struct RawInput {
     capture: Option<bool>,
     camera_tilt_deg: Option<Spanned<f64>>,
     heading_hold: Option<bool>,
+    depth_hold: Option<bool>,
     lights: Option<bool>,
 }
 
@@ -617,6 +621,7 @@ impl Scenario {
                 capture: entry.capture.unwrap_or(false),
                 camera_tilt_deg,
                 heading_hold: entry.heading_hold.unwrap_or(true),
+                depth_hold: entry.depth_hold.unwrap_or(false),
                 lamps,
             });
         }
@@ -826,6 +831,11 @@ impl Scenario {
                     YawMode::HeadingHold
                 } else {
                     YawMode::RateOnly
+                },
+                heave_mode: if input.depth_hold {
+                    HeaveMode::DepthHold
+                } else {
+                    HeaveMode::Manual
                 },
                 lamps: input.lamps,
                 faults: FaultState::default(),

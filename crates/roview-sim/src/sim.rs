@@ -323,6 +323,13 @@ impl Sim {
         self.pilot.held_heading_rad()
     }
 
+    /// The depth the pilot law's depth hold is holding, m (the pressure
+    /// sensor's), if it holds one (heave stick at neutral, the climb or
+    /// descent stopped, depth hold on).
+    pub fn held_depth_m(&self) -> Option<f64> {
+        self.pilot.held_depth_m()
+    }
+
     /// The applied thruster wrench τ.
     pub fn applied_thrust(&self) -> Vector6<f64> {
         self.delivered_tau
@@ -416,16 +423,17 @@ impl Sim {
         let tau_c = match command.thrust_n {
             Some(t) => Vector6::from_column_slice(&t),
             None => {
-                // The autopilot holds the compass's heading, drift and all.
-                let compass_error = faults.compass_drift.map_or(0.0, |d| d.at(t_s));
+                // The autopilot holds the compass's heading and the
+                // pressure sensor's depth, drift and all.
                 let observation = PilotObservation {
                     nu_r,
                     top_depth_m,
-                    heading_rad: psi + compass_error,
+                    heading_rad: psi + faults.compass_error_rad(t_s),
+                    depth_m: faults.sensed_depth_m(-state.position_m.y, t_s),
                 };
                 self.pilot.step(
                     &command.sticks,
-                    command.yaw_mode,
+                    (command.yaw_mode, command.heave_mode),
                     &observation,
                     &self.config.vehicle,
                     dt,

@@ -6,7 +6,9 @@
 //!   what the allocation predicts: with the heading held, the three
 //!   deliver 2/3 of the surge force, and the speed is where the frame's
 //!   drag takes that force;
-//! - a drifting compass turns a vehicle on heading hold the other way;
+//! - a drifting compass turns a vehicle on heading hold the other way,
+//!   and a drifting depth sensor takes a vehicle on depth hold with it
+//!   (which holds, sound, in a swell and a current);
 //! - a current step carries a vehicle with its sticks at rest downstream;
 //! - a jammed reel pays out nothing; a failed lamp stays dark;
 //! - the faults ride in the commands, so a log replays them bit for bit.
@@ -120,6 +122,42 @@ fn a_drifting_compass_turns_a_held_heading_the_other_way() {
     let h = at(&rows, 70.0).heading_deg;
     let turned = (h + 180.0).rem_euclid(360.0) - 180.0;
     assert!((turned + 6.5).abs() < 0.5, "true heading {turned:.2}°");
+}
+
+/// Depth hold on, sticks at rest from 8 m: the 2% heavy vehicle stays
+/// within 5 cm of 8 m for a minute in the inspection swell and a 0.5 kn
+/// current (without the hold it sinks at its terminal rate). The depth
+/// is the pressure sensor's (telemetry `depth_m` is below the wave
+/// surface, so the check is on the centre's y).
+#[test]
+fn depth_hold_holds_in_a_swell_and_a_current() {
+    let text = |hold: bool| {
+        format!(
+            "duration_s = 60.0\nseed = 1\n[ocean]\npreset = \"inspection\"\ncurrent_kn = 0.5\n\
+             current_toward_deg = 90.0\n[start]\nposition_m = [0.0, -8.0, 0.0]\nheading_deg = 0.0\n\
+             [scene]\nseabed_depth_m = 30.0\n[[input]]\nt_s = 0.0\ndepth_hold = {hold}\n"
+        )
+    };
+    let held = rows_of(&text(true));
+    let worst = held.iter().map(|r| (r.y_m + 8.0).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.05, "{worst:.3} m off 8 m at worst");
+    let free = rows_of(&text(false));
+    let sunk = -8.0 - at(&free, 60.0).y_m;
+    assert!(sunk > 5.0, "without the hold it sinks: {sunk:.2} m");
+}
+
+/// The hold keeps the sensor's depth, so a sensor drifting 0.5 m a minute
+/// from 10 s takes the vehicle 0.5 m shallower by 70 s (the sensor reads
+/// deeper than it is, and the hold corrects for what it reads).
+#[test]
+fn a_drifting_depth_sensor_takes_depth_hold_with_it() {
+    let rows = rows_of(&open_water(
+        70.0,
+        "[[input]]\nt_s = 0.0\ndepth_hold = true\n\
+         [[fault]]\nt_s = 10.0\nkind = \"sensor_drift\"\nsensor = \"depth\"\nrate = 0.5\n",
+    ));
+    let rose = at(&rows, 70.0).y_m - at(&rows, 10.0).y_m;
+    assert!((rose - 0.5).abs() < 0.05, "rose {rose:.3} m");
 }
 
 #[test]
