@@ -70,9 +70,10 @@ impl SonarMount {
     }
 }
 
-/// Below this |cos θ| a ray is grazing: its footprint's range extent is
-/// capped as at 85° (tan 85° ≈ 11), or a nearly tangent ray would smear its
-/// echo over the whole image.
+/// Below this |cos θ| a ray is grazing: its footprint's extent across the
+/// beam (azimuth) is capped as at 85° (tan 85° ≈ 11), or a nearly tangent
+/// ray would smear its echo over the whole image. (Its extent in
+/// elevation is exact: [`ImagingSonar::footprint_m`].)
 const MIN_COS_INCIDENCE: f32 = 0.087;
 
 /// One ray of a beam, sonar frame.
@@ -165,16 +166,21 @@ impl ImagingSonar {
                     // solid or met a surface from behind: it still shadows.
                     continue;
                 }
-                let echo = hit.material.reflectivity()
-                    * cos_inc.powf(p.incidence_exponent)
-                    * p.transmission_factor(r)
-                    * per_ray;
-                let e_el = q * ray.e_elevation;
-                let extent_m = r
-                    * (self.beam_width_rad * hit.normal.dot(e_az).abs()
-                        + self.ray_spacing_rad * hit.normal.dot(e_el).abs())
-                    / cos_inc.max(MIN_COS_INCIDENCE);
-                deposit(row, p.range_min_m, p.bin_width_m(), r, extent_m, echo);
+                // Each slice of the footprint returns what its own range
+                // and incidence give, so the echo falls as smoothly across
+                // a ray's footprint as from ray to ray.
+                let per_slice = hit.material.reflectivity() * per_ray / FOOTPRINT_SLICES as f32;
+                let (edges, across) = self.footprint_m(dir, q * ray.e_elevation, e_az, &hit);
+                for pair in edges.windows(2) {
+                    let ((a_m, a_cos), (b_m, b_cos)) = (pair[0], pair[1]);
+                    let (near_m, far_m) = (a_m.min(b_m), a_m.max(b_m));
+                    let middle = 0.5 * (near_m + far_m);
+                    let cos = (0.5 * (a_cos + b_cos)).max(0.0);
+                    let echo =
+                        per_slice * cos.powf(p.incidence_exponent) * p.transmission_factor(middle);
+                    let interval = (near_m - across, middle, far_m + across);
+                    deposit(row, (p.range_min_m, p.bin_width_m()), interval, echo);
+                }
             }
             let mut rng = KeyedRng::new(seed, Channel::Sonar, ping_index, b as u64);
             for v in row.iter_mut() {
@@ -185,12 +191,67 @@ impl ImagingSonar {
     }
 }
 
-/// Adds `echo` to the bins that the range interval `r ± extent/2` covers,
-/// in proportion to the overlap; an interval narrower than a bin goes
-/// whole into the bin holding `r`.
-fn deposit(row: &mut [f32], range_min_m: f32, bin_m: f32, r: f32, extent_m: f32, echo: f32) {
+/// Slices of equal elevation a ray's footprint is laid down in: the echo
+/// a slice carries falls on the range its slice covers, so the density
+/// along the range follows dθ/dr inside the footprint as well as from
+/// ray to ray (one slice made a staircase at grazing incidence).
+const FOOTPRINT_SLICES: usize = 4;
+
+impl ImagingSonar {
+    /// Where a ray's footprint lies in range on the surface it hit, m: in
+    /// elevation exactly, the ranges at which [`FOOTPRINT_SLICES`] + 1
+    /// directions from the ray's lower to its upper edge (half the ray
+    /// spacing either side) meet the hit's tangent plane, each with its
+    /// cosine of incidence there; and the half
+    /// width the beam's azimuth adds either side, to first order
+    /// `r δφ |n·e_φ| / 2|n·d|`. At grazing incidence the elevation edges
+    /// part widely and unevenly (a floor 0.25 m below, met at 2°: 5.4 to
+    /// 9.3 m for a ray centred at 7.2 m), which is what joins the rays'
+    /// returns into one floor; a first-order extent centred on the hit,
+    /// capped at 85° as it was, left an empty band between every two rays.
+    /// An edge that misses the plane, or one past half or twice the hit's
+    /// range, stops there, so a ray grazing a pile's flank does not spread
+    /// its echo over the image.
+    fn footprint_m(
+        &self,
+        dir: Vec3,
+        e_el: Vec3,
+        e_az: Vec3,
+        hit: &crate::acoustic_scene::AcousticHit,
+    ) -> ([(f32, f32); FOOTPRINT_SLICES + 1], f32) {
+        let r = hit.distance_m;
+        let cos_inc = -dir.dot(hit.normal);
+        // The plane's distance from the sonar, along its normal.
+        let plane_m = r * cos_inc;
+        let half = 0.5 * self.ray_spacing_rad;
+        let edges = std::array::from_fn(|k| {
+            let side = 2.0 * k as f32 / FOOTPRINT_SLICES as f32 - 1.0;
+            let towards = -(dir + e_el * (side * half)).normalize().dot(hit.normal);
+            let range_m = if towards * 2.0 * r > plane_m {
+                (plane_m / towards).clamp(0.5 * r, 2.0 * r)
+            } else {
+                2.0 * r
+            };
+            (range_m, towards)
+        });
+        let across = 0.5 * r * self.beam_width_rad * hit.normal.dot(e_az).abs()
+            / cos_inc.max(MIN_COS_INCIDENCE);
+        (edges, across)
+    }
+}
+
+/// Adds `echo` to the bins that the range interval `near..far` (about the
+/// hit at `r`) covers, in proportion to the overlap; an interval narrower
+/// than a bin goes whole into the bin holding `r`.
+fn deposit(
+    row: &mut [f32],
+    (range_min_m, bin_m): (f32, f32),
+    (near_m, r, far_m): (f32, f32, f32),
+    echo: f32,
+) {
     let bins = row.len();
     let to_bin = |range: f32| (range - range_min_m) / bin_m;
+    let extent_m = far_m - near_m;
     if extent_m <= bin_m {
         let i = to_bin(r) as usize;
         if i < bins {
@@ -198,8 +259,8 @@ fn deposit(row: &mut [f32], range_min_m: f32, bin_m: f32, r: f32, extent_m: f32,
         }
         return;
     }
-    let lo = to_bin(r - 0.5 * extent_m).max(0.0);
-    let hi = to_bin(r + 0.5 * extent_m).min(bins as f32);
+    let lo = to_bin(near_m).max(0.0);
+    let hi = to_bin(far_m).min(bins as f32);
     if hi <= lo {
         return;
     }
@@ -218,12 +279,12 @@ mod tests {
     #[test]
     fn deposit_keeps_the_energy_inside_the_image() {
         let mut row = vec![0.0f32; 100];
-        deposit(&mut row, 0.0, 0.1, 5.0, 1.0, 2.0);
+        deposit(&mut row, (0.0, 0.1), (4.5, 5.0, 5.5), 2.0);
         let total: f32 = row.iter().sum();
         assert!((total - 2.0).abs() < 1e-5, "{total}");
         assert!(row[44] == 0.0 && row[45] > 0.0 && row[54] > 0.0 && row[55] == 0.0);
         let mut row = vec![0.0f32; 100];
-        deposit(&mut row, 0.0, 0.1, 5.04, 0.01, 1.0);
+        deposit(&mut row, (0.0, 0.1), (5.035, 5.04, 5.045), 1.0);
         assert_eq!(row[50], 1.0);
     }
 

@@ -310,3 +310,39 @@ fn fan_puts_the_apex_at_the_bottom_and_the_echo_up_the_boresight() {
     assert_eq!(px(2, 2), [0, 0, 0, 255], "outside the fan is black");
     assert_eq!(fan.len(), (w * h * 4) as usize);
 }
+
+/// A sonar a quarter of a metre over a flat floor, looking level, meets it
+/// at grazing angles under 5° from 3 m on. Its rays cross the 20°
+/// vertical field 0.6° apart, and each spreads its echo over the range
+/// its footprint covers, so the floor is one continuous return that
+/// fades with range, not a band per ray: averaged over every beam (the
+/// speckle of ~250 samples), no bin from 3 to 6 m falls below 70% of the
+/// mean of the twelve round it. (With a first-order footprint capped at
+/// 85° from the normal the bins between rays were empty; with the exact
+/// footprint but one echo a ray, a staircase left bins at 42%.)
+#[test]
+fn a_floor_seen_at_grazing_incidence_is_continuous_not_banded() {
+    let sonar = sonar();
+    let scene = seabed_scene(-8.0);
+    let image = sonar.ping(&scene, &pose(Vec3::new(0.0, -7.75, 0.0), 30.0, 0.0), 5, 0);
+    let mean_at = |bin: usize| -> f32 {
+        (0..image.beams).map(|b| image.at(b, bin)).sum::<f32>() / image.beams as f32
+    };
+    let (lo, hi) = (
+        image.bin_of_range(3.0).expect("in range"),
+        image.bin_of_range(6.0).expect("in range"),
+    );
+    let means: Vec<f32> = (lo - 6..=hi + 6).map(mean_at).collect();
+    let noise = noise_level(sonar.parameters());
+    let mut worst = f32::INFINITY;
+    for i in 6..means.len() - 6 {
+        let around = (means[i - 6..=i + 6].iter().sum::<f32>() - means[i]) / 12.0;
+        assert!(
+            around > 3.0 * noise,
+            "the floor is under the noise at bin {}",
+            lo + i - 6
+        );
+        worst = worst.min(means[i] / around);
+    }
+    assert!(worst > 0.7, "a bin at {worst:.2} of its neighbours: banded");
+}
