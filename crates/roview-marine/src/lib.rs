@@ -1,7 +1,8 @@
 //! Fossen's 6-DOF marine-craft model for a light inspection ROV: the
 //! MSS-named building blocks, the assembled vehicle model, the first-order
 //! thruster model, the thrusters' layout and allocation, and the pilot
-//! control law.
+//! control law with its autopilot holds (heading hold, [`YawMode`]; depth
+//! hold, [`HeaveMode`]).
 //!
 //! Pure maths on nalgebra (`Matrix3/Matrix6/Vector3/Vector6<f64>`), in
 //! Fossen's frames: NED earth-fixed, body x forward, y starboard, z down.

@@ -1,4 +1,7 @@
-//! The pilot control law (paper section 2.3): sticks to a thruster command.
+//! The pilot control law (paper section 2.3): sticks to a thruster command,
+//! and at neutral sticks the autopilot's holds: heading hold on the compass
+//! ([`YawMode`]) and depth hold on the pressure sensor ([`HeaveMode`]),
+//! each locking what the vehicle settled at when its stick was released.
 
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
