@@ -10,7 +10,9 @@
 struct Snow {
     // xyz: drift so far (current × time), w: box half-size, m.
     drift: vec4<f32>,
-    // x: speck radius, m; yzw: unused.
+    // x: speck radius, m; y: specks a cell (the box is cut into
+    // SNOW_CELLS³ cells so a frame draws only those in view; culling.rs);
+    // zw: unused.
     size: vec4<f32>,
 };
 
@@ -29,6 +31,9 @@ struct SnowOut {
     @location(2) blur: vec3<f32>,
 };
 
+// The box's cells a side (culling.rs, SNOW_CELLS_PER_AXIS).
+const SNOW_CELLS: u32 = 4u;
+
 fn hash1(n: f32) -> f32 {
     return fract(sin(n * 12.9898) * 43758.5453);
 }
@@ -37,7 +42,12 @@ fn hash1(n: f32) -> f32 {
 fn vs_snow(@builtin(vertex_index) corner: u32, @builtin(instance_index) speck: u32) -> SnowOut {
     let half = snow.drift.w;
     let id = f32(speck);
-    let seed = vec3<f32>(hash1(id), hash1(id + 17.31), hash1(id + 41.7));
+    let jitter = vec3<f32>(hash1(id), hash1(id + 17.31), hash1(id + 41.7));
+    // Speck `speck` lies at a random point of its cell (stratified: as
+    // uniform as before, and a cell's specks are one instance run).
+    let cell = speck / max(u32(snow.size.y), 1u);
+    let index = vec3<f32>(f32(cell % SNOW_CELLS), f32((cell / SNOW_CELLS) % SNOW_CELLS), f32(cell / (SNOW_CELLS * SNOW_CELLS)));
+    let seed = (index + jitter) / f32(SNOW_CELLS);
     // Home position in a box of side 2·half, moved by the drift, wrapped so
     // the box always surrounds the camera.
     let box_pos = seed * 2.0 * half + snow.drift.xyz;
@@ -54,7 +64,7 @@ fn vs_snow(@builtin(vertex_index) corner: u32, @builtin(instance_index) speck: u
     let up = cross(view_dir, right);
     let corners = array<vec2<f32>, 3>(vec2<f32>(-1.7320508, -1.0), vec2<f32>(1.7320508, -1.0), vec2<f32>(0.0, 2.0));
     let c = corners[corner];
-    let r = snow.size.x * (0.5 + seed.x);
+    let r = snow.size.x * (0.5 + jitter.x);
     // The circle of confusion at the speck's distance d for a lens of
     // aperture A focused at d_f: A |d_f − d| / d_f across, in world units
     // at the speck (thin lens).

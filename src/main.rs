@@ -16,6 +16,7 @@ mod render_cmd;
 mod vessels_cmd;
 mod view_cmd;
 mod windowing;
+mod x11_pixels;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

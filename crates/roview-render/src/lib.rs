@@ -24,6 +24,7 @@
 //! window's swapchain (`render_to_view`).
 
 mod capture;
+mod culling;
 mod daylight;
 pub mod harbour_scene;
 mod lettering;
@@ -51,4 +52,4 @@ pub use scene::{
 };
 pub use vehicle_scene::{UMBILICAL_DRAWN_RADIUS_M, umbilical_mesh, vehicle_meshes};
 pub use water_colour::WaterColour;
-pub use window::{Overlay, Presented, WindowRenderer};
+pub use window::{FrameSink, Overlay, Presented, WindowRenderer};

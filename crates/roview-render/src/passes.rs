@@ -8,13 +8,16 @@
 use glam::Vec3;
 use roview_ocean::WaterOptics;
 
+use crate::culling::{
+    SNOW_CELLS_PER_AXIS, SnowBox, frustum_planes, sphere_in_frustum, visible_snow,
+};
 use crate::daylight::DaylightField;
 use crate::renderer::{
     AUTO_EXPOSURE_KEY, AUTO_EXPOSURE_MAX_FACTOR, AUTO_EXPOSURE_MIN_FACTOR, AUTO_EXPOSURE_TAU_S,
-    Frame, LampsUniform, MAX_WAVES, POST_BLUR, POST_GRAIN, POST_VIGNETTE, PostUniform,
-    RIPPLE_SLOPE, RenderError, Renderer, SNOW_BOX_HALF_M, SNOW_SPECK_RADIUS_M, SNOW_SPECKS_CLEAR,
-    SURFACE_HALF_EXTENT_M, SURFACE_SPACING_M, SnowUniform, WINDOW_BOXES, WavesUniform,
-    draw_range_m,
+    CAMERA_APERTURE_M, CAMERA_FOCUS_M, Frame, LampsUniform, MAX_WAVES, POST_BLUR, POST_GRAIN,
+    POST_VIGNETTE, PostUniform, RIPPLE_SLOPE, RenderError, Renderer, SNOW_BOX_HALF_M,
+    SNOW_SPECK_RADIUS_M, SNOW_SPECKS_CLEAR, SURFACE_HALF_EXTENT_M, SURFACE_SPACING_M, SnowUniform,
+    WINDOW_BOXES, WavesUniform, draw_range_m,
 };
 use crate::resources::{
     BEAM_DIVISOR, BindKey, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark, PipelineKey, Readback,
@@ -38,7 +41,8 @@ pub struct DisplayFrame {
     pub gpu_ms: Option<f64>,
     /// The same per stage.
     pub gpu: Option<GpuTimes>,
-    /// Meshes drawn (after range-limited culling).
+    /// Meshes drawn in the camera's view (after range-limited and
+    /// frustum culling).
     pub meshes_drawn: usize,
 }
 
@@ -428,6 +432,15 @@ impl Renderer {
             .filter_map(|m| res.mesh(m))
             .filter(|m| within_range(m, scene.camera.position, range_limit))
             .collect();
+        // The camera's passes skip what lies outside its frustum (the
+        // shadows and the daylight field keep the rest: they look from the
+        // lamps and the sky).
+        let planes = frustum_planes(glam::Mat4::from_cols_array_2d(&uniform.view_proj));
+        let in_view: Vec<&GpuMesh> = meshes
+            .iter()
+            .copied()
+            .filter(|m| sphere_in_frustum(&planes, m.centre, m.radius))
+            .collect();
 
         let waves = waves_uniform(scene, &meshes);
         queue.write_buffer(&bufs.waves, 0, bytemuck::bytes_of(&waves));
@@ -436,10 +449,11 @@ impl Renderer {
             .clamp(0.0, 1.0) as f32;
         // Marine snow: denser as the water turns murky.
         let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
+        let per_cell = specks.div_ceil(SNOW_CELLS_PER_AXIS.pow(3));
         let drift = scene.current_mps * scene.time_s as f32;
         let snow = SnowUniform {
             drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
-            size: [SNOW_SPECK_RADIUS_M, 0.0, 0.0, 0.0],
+            size: [SNOW_SPECK_RADIUS_M, per_cell as f32, 0.0, 0.0],
         };
         queue.write_buffer(&bufs.snow, 0, bytemuck::bytes_of(&snow));
 
@@ -488,7 +502,7 @@ impl Renderer {
             let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
             pass.set_pipeline(&self.prepass_pipeline);
             pass.set_bind_group(0, bind, &[]);
-            draw_meshes(&mut pass, &meshes);
+            draw_meshes(&mut pass, &in_view);
         }
         mark(encoder, Mark::Prepass);
         {
@@ -520,7 +534,7 @@ impl Renderer {
             pass.set_bind_group(1, lamps_bind, &[]);
             pass.set_bind_group(2, water_bind, &[]);
             for (family, pipeline) in families.iter().zip(&scene_pipelines) {
-                let of_family: Vec<&GpuMesh> = meshes
+                let of_family: Vec<&GpuMesh> = in_view
                     .iter()
                     .copied()
                     .filter(|m| m.material.family() == *family)
@@ -564,7 +578,16 @@ impl Renderer {
             if scene.snow && scene.view == View::Final && underwater {
                 pass.set_pipeline(&self.snow_pipeline);
                 pass.set_bind_group(0, &bufs.snow_bind, &[]);
-                pass.draw(0..3, 0..specks);
+                let view_proj = glam::Mat4::from_cols_array_2d(&uniform.view_proj);
+                let field = SnowBox {
+                    camera_m: scene.camera.position,
+                    drift_m: drift,
+                    half_m: SNOW_BOX_HALF_M,
+                    reach_m: snow_reach_m(view_proj, height),
+                };
+                for run in visible_snow(view_proj, field, per_cell) {
+                    pass.draw(0..3, run);
+                }
             }
         }
         mark(encoder, Mark::Scene);
@@ -585,7 +608,7 @@ impl Renderer {
             t.mark(encoder, Mark::End);
             t.resolve(encoder);
         }
-        meshes.len()
+        in_view.len()
     }
 
     /// Makes the bind groups this frame uses that are not made yet: they
@@ -1047,27 +1070,12 @@ fn visible_surface(
     (origin_xz, sea_level_y): (glam::Vec2, f32),
     swell_m: f32,
 ) -> Vec<std::ops::Range<u32>> {
-    // Gribb & Hartmann (2001): the clip planes from the matrix's rows, for
-    // clip z in [0, w].
-    let r = |i| view_proj.row(i);
-    let planes = [
-        r(3) + r(0),
-        r(3) - r(0),
-        r(3) + r(1),
-        r(3) - r(1),
-        r(2),
-        r(3) - r(2),
-    ]
-    .map(|p| p / p.truncate().length().max(1e-12));
+    let planes = frustum_planes(view_proj);
     let mut runs: Vec<std::ops::Range<u32>> = Vec::new();
     for p in patches {
         let c = (origin_xz + p.centre).extend(0.0);
         let centre = Vec3::new(c.x, sea_level_y, c.y);
-        let radius = p.radius + swell_m;
-        if planes
-            .iter()
-            .any(|q| q.truncate().dot(centre) + q.w < -radius)
-        {
+        if !sphere_in_frustum(&planes, centre, p.radius + swell_m) {
             continue;
         }
         match runs.last_mut() {
@@ -1099,6 +1107,21 @@ pub(crate) fn depth_pass<'e>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// The largest radius `snow.wgsl` draws a speck at anywhere in its box, m:
+/// its own disc, its circle of confusion, or three quarters of a pixel at
+/// the box's corner, whichever is largest (the same terms as `vs_snow`).
+fn snow_reach_m(view_proj: glam::Mat4, height_px: u32) -> f32 {
+    let farthest = SNOW_BOX_HALF_M * 3f32.sqrt();
+    let disc = 1.5 * SNOW_SPECK_RADIUS_M;
+    let blur = 0.5 * CAMERA_APERTURE_M * (farthest - CAMERA_FOCUS_M).abs().max(CAMERA_FOCUS_M)
+        / CAMERA_FOCUS_M;
+    // Metres per pixel at the corner: the projection's y scale is the
+    // clip y per metre at unit depth (the view matrix is a rotation).
+    let y_scale = view_proj.row(1).truncate().length().max(1e-6);
+    let pixel = 2.0 * farthest / (height_px.max(1) as f32 * y_scale);
+    disc.hypot(blur).max(0.75 * pixel)
 }
 
 /// True when some part of the mesh's bounding sphere is within `range` of

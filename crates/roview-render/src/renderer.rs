@@ -164,7 +164,8 @@ pub struct Frame {
     /// The post-processed display image, 8-bit sRGB RGBA, when the scene
     /// asked for post.
     pub display: Option<Vec<u8>>,
-    /// Meshes drawn (after range-limited culling).
+    /// Meshes drawn in the camera's view (after range-limited and
+    /// frustum culling).
     pub meshes_drawn: usize,
     /// GPU time of the frame's passes, ms, where the adapter has
     /// timestamp queries.

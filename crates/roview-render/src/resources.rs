@@ -664,6 +664,33 @@ impl Readback {
         Ok(out)
     }
 
+    /// Maps the buffer, waiting for the GPU, hands the padded rows
+    /// (`row_bytes` apart) to `read`, and unmaps it again: no copy of the
+    /// frame is made here.
+    pub fn wait_mapped<T>(
+        &self,
+        device: &wgpu::Device,
+        read: impl FnOnce(&[u8]) -> T,
+    ) -> Result<T, String> {
+        self.buffer.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| e.to_string())?;
+        let out = {
+            let data = self
+                .buffer
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| format!("{e:?}"))?;
+            read(&data)
+        };
+        self.buffer.unmap();
+        Ok(out)
+    }
+
     /// Maps the buffer, waiting for the GPU, and returns the rows; the
     /// buffer is unmapped again, so it can be reused.
     pub fn wait_rows(&self, device: &wgpu::Device) -> Result<Vec<u8>, String> {

@@ -1,7 +1,13 @@
-//! The renderer on a window's surface: adapter chosen for the surface, a
-//! swapchain in an sRGB format where the surface has one, resizing, and
-//! the frame drawn through the same passes as offscreen with post writing
-//! straight into the swapchain texture. Takes any `wgpu::SurfaceTarget`
+//! The renderer on a window: adapter chosen for the window's surface, and
+//! one of two outputs. On a GPU, a swapchain in an sRGB format where the
+//! surface has one, post writing straight into its texture. On a CPU
+//! adapter, where the binary offers a `FrameSink` (a window system's
+//! shared-memory image), the frame is drawn into an offscreen texture of
+//! the same passes, read back and handed over as pixels: a software
+//! driver's own swapchain may copy every frame through the display
+//! connection (lavapipe on an X server without DRI3 pushes each frame
+//! down the socket, 15–20 ms at 1280×720), where a frame read back and
+//! put through shared memory costs a few. Takes any `wgpu::SurfaceTarget`
 //! (the binary gives it a winit window); this crate knows no windowing.
 
 use crate::passes::DisplayFrame;
@@ -23,18 +29,46 @@ pub enum Presented {
 }
 
 /// Something drawn over the scene in the same frame (the HUD): gets the
-/// device, the queue, a view of the swapchain texture, its format (the
-/// non-sRGB twin of an sRGB swapchain, for UI that encodes its own gamma)
+/// device, the queue, a view of the frame's texture, its format (the
+/// non-sRGB twin of an sRGB texture, for UI that encodes its own gamma)
 /// and size.
 pub type Overlay<'a> = dyn FnMut(&wgpu::Device, &wgpu::Queue, &wgpu::TextureView, wgpu::TextureFormat, (u32, u32))
     + 'a;
+
+/// Puts finished frames on a window as pixels (for CPU adapters; see the
+/// module's doc).
+pub trait FrameSink {
+    /// Shows one frame: `height` rows `stride_px` pixels apart of 8-bit
+    /// sRGB BGRA (X's 24-bit TrueColor order in memory), of which the
+    /// first `width` a row are the picture. Returns once the pixels are
+    /// copied out (the rows are the renderer's mapped buffer).
+    fn show(&mut self, bgra: &[u8], stride_px: u32, size: (u32, u32)) -> Result<(), String>;
+}
+
+/// The format of the frames a `FrameSink` gets.
+const PIXELS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8UnormSrgb;
+
+/// Where a window's frames go.
+enum Output {
+    /// The window's own swapchain.
+    Surface {
+        surface: wgpu::Surface<'static>,
+        config: wgpu::SurfaceConfiguration,
+    },
+    /// An offscreen texture read back and handed to a sink.
+    Pixels {
+        sink: Box<dyn FrameSink>,
+        texture: wgpu::Texture,
+        readback: Readback,
+    },
+}
 
 /// A renderer presenting to a window.
 pub struct WindowRenderer {
     /// The renderer (offscreen captures share its device and caches).
     pub renderer: Renderer,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    output: Output,
+    size: (u32, u32),
     /// Read the next presented frame back (`read_next_frame`).
     read_next: bool,
     read: Option<DisplayFrame>,
@@ -42,11 +76,24 @@ pub struct WindowRenderer {
 
 impl WindowRenderer {
     /// Sets up the device on an adapter that can present to `target`, at
-    /// `width × height` px.
+    /// `width × height` px, presenting through the window's swapchain.
     pub fn new(
         target: impl Into<wgpu::SurfaceTarget<'static>>,
         width: u32,
         height: u32,
+    ) -> Result<Self, RenderError> {
+        Self::with_pixel_sink(target, width, height, || None)
+    }
+
+    /// The same, but where the adapter turns out to be a CPU one and
+    /// `pixel_sink` gives a sink, frames go to the sink as pixels instead
+    /// of through the swapchain (see the module's doc). `pixel_sink` is
+    /// called only for a CPU adapter.
+    pub fn with_pixel_sink(
+        target: impl Into<wgpu::SurfaceTarget<'static>>,
+        width: u32,
+        height: u32,
+        pixel_sink: impl FnOnce() -> Option<Box<dyn FrameSink>>,
     ) -> Result<Self, RenderError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         if std::env::var_os("WGPU_BACKEND").is_none() {
@@ -64,64 +111,66 @@ impl WindowRenderer {
         }))
         .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
         let renderer = Renderer::from_adapter(&adapter)?;
-        let caps = surface.get_capabilities(&adapter);
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| f.is_srgb())
-            .or(caps.formats.first().copied())
-            .ok_or_else(|| RenderError::NoAdapter("the surface offers no format".into()))?;
-        let mut config = surface
-            .get_default_config(&adapter, width.max(1), height.max(1))
-            .ok_or_else(|| {
-                RenderError::NoAdapter("the surface does not suit the adapter".into())
-            })?;
-        config.format = format;
-        // Copyable where the surface allows, for screenshots of what was
-        // really presented.
-        if caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
-            config.usage |= wgpu::TextureUsages::COPY_SRC;
-        }
-        // The overlay (egui) writes gamma-encoded colours itself, so it
-        // draws through a non-sRGB view of the same texture.
-        let linear = format.remove_srgb_suffix();
-        if linear != format {
-            config.view_formats = vec![linear];
-        }
-        config.present_mode = wgpu::PresentMode::AutoVsync;
-        config.desired_maximum_frame_latency = 2;
-        surface.configure(&renderer.device, &config);
+        let size = (width.max(1), height.max(1));
+        let sink = (adapter.get_info().device_type == wgpu::DeviceType::Cpu)
+            .then(pixel_sink)
+            .flatten();
+        let output = match sink {
+            Some(sink) => {
+                let (texture, readback) = pixel_target(&renderer.device, size);
+                Output::Pixels {
+                    sink,
+                    texture,
+                    readback,
+                }
+            }
+            None => {
+                let config = surface_config(&surface, &adapter, &renderer.device, size)?;
+                Output::Surface { surface, config }
+            }
+        };
         Ok(Self {
             renderer,
-            surface,
-            config,
+            output,
+            size,
             read_next: false,
             read: None,
         })
     }
 
-    /// The swapchain's size, px.
+    /// The frame's size, px.
     pub fn size(&self) -> (u32, u32) {
-        (self.config.width, self.config.height)
+        self.size
     }
 
-    /// The swapchain's format.
+    /// The format the frame is drawn in (the swapchain's, or the pixels').
     pub fn format(&self) -> wgpu::TextureFormat {
-        self.config.format
+        match &self.output {
+            Output::Surface { config, .. } => config.format,
+            Output::Pixels { .. } => PIXELS_FORMAT,
+        }
+    }
+
+    /// Whether frames reach the window as pixels through a `FrameSink`.
+    pub fn presents_pixels(&self) -> bool {
+        matches!(self.output, Output::Pixels { .. })
     }
 
     /// Vertical sync on (frames wait for the display) or off (as fast as
-    /// the device draws, where the surface allows it).
+    /// the device draws, where the surface allows it). Frames handed over
+    /// as pixels are shown as they come: a window system's image has no
+    /// vsync.
     pub fn set_vsync(&mut self, on: bool) {
         let mode = if on {
             wgpu::PresentMode::AutoVsync
         } else {
             wgpu::PresentMode::AutoNoVsync
         };
-        if self.config.present_mode != mode {
-            self.config.present_mode = mode;
-            self.surface.configure(&self.renderer.device, &self.config);
+        if let Output::Surface { surface, config } = &mut self.output
+            && config.present_mode != mode
+        {
+            config.present_mode = mode;
+            surface.configure(&self.renderer.device, config);
         }
     }
 
@@ -131,23 +180,45 @@ impl WindowRenderer {
         if width == 0 || height == 0 || (width, height) == self.size() {
             return;
         }
-        self.config.width = width;
-        self.config.height = height;
-        self.surface.configure(&self.renderer.device, &self.config);
+        self.size = (width, height);
+        match &mut self.output {
+            Output::Surface { surface, config } => {
+                config.width = width;
+                config.height = height;
+                surface.configure(&self.renderer.device, config);
+            }
+            Output::Pixels {
+                texture, readback, ..
+            } => (*texture, *readback) = pixel_target(&self.renderer.device, self.size),
+        }
     }
 
-    /// Draws the scene (and the overlay over it) into the next swapchain
-    /// texture and presents it.
+    /// Draws the scene (and the overlay over it) into the next frame and
+    /// presents it.
     pub fn present(
         &mut self,
         scene: &RenderScene,
         overlay: Option<&mut Overlay<'_>>,
     ) -> Result<Presented, RenderError> {
-        let texture = match self.surface.get_current_texture() {
+        match &self.output {
+            Output::Surface { .. } => self.present_to_surface(scene, overlay),
+            Output::Pixels { .. } => self.present_pixels(scene, overlay),
+        }
+    }
+
+    fn present_to_surface(
+        &mut self,
+        scene: &RenderScene,
+        overlay: Option<&mut Overlay<'_>>,
+    ) -> Result<Presented, RenderError> {
+        let Output::Surface { surface, config } = &self.output else {
+            unreachable!("called for the swapchain only");
+        };
+        let texture = match surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(&self.renderer.device, &self.config);
+                surface.configure(&self.renderer.device, config);
                 return Ok(Presented::Skipped);
             }
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
@@ -159,22 +230,79 @@ impl WindowRenderer {
                 )));
             }
         };
-        let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(self.config.format),
+        let overlay_format = config.view_formats.first().copied();
+        let meshes_drawn = self.draw(scene, overlay, &texture.texture, overlay_format);
+        if std::mem::take(&mut self.read_next) {
+            self.read = Some(self.read_back(&texture.texture, meshes_drawn)?);
+        }
+        self.renderer.queue.present(texture);
+        Ok(Presented::Shown { meshes_drawn })
+    }
+
+    fn present_pixels(
+        &mut self,
+        scene: &RenderScene,
+        overlay: Option<&mut Overlay<'_>>,
+    ) -> Result<Presented, RenderError> {
+        let Output::Pixels { texture, .. } = &self.output else {
+            unreachable!("called for pixels only");
+        };
+        let texture = texture.clone();
+        let meshes_drawn = self.draw(
+            scene,
+            overlay,
+            &texture,
+            Some(PIXELS_FORMAT.remove_srgb_suffix()),
+        );
+        let Output::Pixels { sink, readback, .. } = &mut self.output else {
+            unreachable!("called for pixels only");
+        };
+        let device = &self.renderer.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        readback.copy_from(&mut encoder, &texture);
+        self.renderer.queue.submit([encoder.finish()]);
+        let read_next = std::mem::take(&mut self.read_next);
+        let (size, stride_px) = (self.size, readback.row_bytes / 4);
+        let (shown, read) = readback
+            .wait_mapped(device, |rows| {
+                let read = read_next.then(|| rgba_of_bgra_rows(rows, stride_px, size));
+                (sink.show(rows, stride_px, size), read)
+            })
+            .map_err(RenderError::Readback)?;
+        shown.map_err(|e| RenderError::Device(format!("cannot show the frame: {e}")))?;
+        if let Some(rgba) = read {
+            self.read = Some(DisplayFrame {
+                width: size.0,
+                height: size.1,
+                rgba,
+                gpu_ms: None,
+                gpu: None,
+                meshes_drawn,
+            });
+        }
+        Ok(Presented::Shown { meshes_drawn })
+    }
+
+    /// Draws the scene into `texture` (in the output's format) and the
+    /// overlay over it (through `overlay_format`, its non-sRGB view where
+    /// it has one). Returns the meshes drawn.
+    fn draw(
+        &self,
+        scene: &RenderScene,
+        overlay: Option<&mut Overlay<'_>>,
+        texture: &wgpu::Texture,
+        overlay_format: Option<wgpu::TextureFormat>,
+    ) -> usize {
+        let format = self.format();
+        let view = texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(format),
             ..Default::default()
         });
         let (w, h) = self.size();
-        let meshes_drawn = self
-            .renderer
-            .render_to_view(scene, &view, self.config.format, w, h);
+        let meshes_drawn = self.renderer.render_to_view(scene, &view, format, w, h);
         if let Some(draw) = overlay {
-            let format = self
-                .config
-                .view_formats
-                .first()
-                .copied()
-                .unwrap_or(self.config.format);
-            let overlay_view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
+            let format = overlay_format.unwrap_or(format);
+            let overlay_view = texture.create_view(&wgpu::TextureViewDescriptor {
                 format: Some(format),
                 ..Default::default()
             });
@@ -186,18 +314,16 @@ impl WindowRenderer {
                 (w, h),
             );
         }
-        if std::mem::take(&mut self.read_next) {
-            self.read = Some(self.read_back(&texture.texture, meshes_drawn)?);
-        }
-        self.renderer.queue.present(texture);
-        Ok(Presented::Shown { meshes_drawn })
+        meshes_drawn
     }
 
-    /// Asks for the next presented frame to be read back from the
-    /// swapchain itself (what the window really showed); `take_read_frame`
-    /// hands it over. Fails if the surface cannot be copied from.
+    /// Asks for the next presented frame to be read back (what the window
+    /// really showed); `take_read_frame` hands it over. Fails if the
+    /// swapchain cannot be copied from.
     pub fn read_next_frame(&mut self) -> Result<(), RenderError> {
-        if !self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
+        if let Output::Surface { config, .. } = &self.output
+            && !config.usage.contains(wgpu::TextureUsages::COPY_SRC)
+        {
             return Err(RenderError::Readback(
                 "this window surface cannot be copied from".into(),
             ));
@@ -222,7 +348,7 @@ impl WindowRenderer {
         self.renderer.queue.submit([encoder.finish()]);
         let mut rgba = readback.wait_rows(device).map_err(RenderError::Readback)?;
         if matches!(
-            self.config.format,
+            self.format(),
             wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
         ) {
             for px in rgba.chunks_exact_mut(4) {
@@ -245,5 +371,90 @@ impl WindowRenderer {
     pub fn snapshot(&self, scene: &RenderScene) -> Result<DisplayFrame, RenderError> {
         let (w, h) = self.size();
         self.renderer.render_display(scene, w, h)
+    }
+}
+
+/// The swapchain's configuration for `size`: an sRGB format where the
+/// surface has one, copyable where it allows (screenshots of what was
+/// really presented), and a non-sRGB view for the overlay.
+fn surface_config(
+    surface: &wgpu::Surface<'static>,
+    adapter: &wgpu::Adapter,
+    device: &wgpu::Device,
+    (width, height): (u32, u32),
+) -> Result<wgpu::SurfaceConfiguration, RenderError> {
+    let caps = surface.get_capabilities(adapter);
+    let format = caps
+        .formats
+        .iter()
+        .copied()
+        .find(|f| f.is_srgb())
+        .or(caps.formats.first().copied())
+        .ok_or_else(|| RenderError::NoAdapter("the surface offers no format".into()))?;
+    let mut config = surface
+        .get_default_config(adapter, width, height)
+        .ok_or_else(|| RenderError::NoAdapter("the surface does not suit the adapter".into()))?;
+    config.format = format;
+    if caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
+        config.usage |= wgpu::TextureUsages::COPY_SRC;
+    }
+    // The overlay (egui) writes gamma-encoded colours itself, so it draws
+    // through a non-sRGB view of the same texture.
+    let linear = format.remove_srgb_suffix();
+    if linear != format {
+        config.view_formats = vec![linear];
+    }
+    config.present_mode = wgpu::PresentMode::AutoVsync;
+    config.desired_maximum_frame_latency = 2;
+    surface.configure(device, &config);
+    Ok(config)
+}
+
+/// The offscreen texture a pixel sink's frames are drawn into, and the
+/// buffer they are read back through (kept: one of each a window size).
+fn pixel_target(device: &wgpu::Device, (w, h): (u32, u32)) -> (wgpu::Texture, Readback) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("window pixels"),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: PIXELS_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[PIXELS_FORMAT.remove_srgb_suffix()],
+    });
+    (texture, Readback::new(device, w, h, 4))
+}
+
+/// Tight RGBA rows from BGRA rows `stride_px` apart.
+fn rgba_of_bgra_rows(rows: &[u8], stride_px: u32, (w, h): (u32, u32)) -> Vec<u8> {
+    let mut out = Vec::with_capacity((w * h * 4) as usize);
+    for row in rows.chunks_exact(stride_px as usize * 4).take(h as usize) {
+        for px in row[..w as usize * 4].chunks_exact(4) {
+            out.extend_from_slice(&[px[2], px[1], px[0], px[3]]);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bgra_rows_with_padding_become_tight_rgba() {
+        // Two rows of two pixels, each row padded to three pixels.
+        let rows = [
+            1, 2, 3, 4, 5, 6, 7, 8, 0, 0, 0, 0, //
+            9, 10, 11, 12, 13, 14, 15, 16, 0, 0, 0, 0,
+        ];
+        assert_eq!(
+            rgba_of_bgra_rows(&rows, 3, (2, 2)),
+            vec![3, 2, 1, 4, 7, 6, 5, 8, 11, 10, 9, 12, 15, 14, 13, 16]
+        );
     }
 }
