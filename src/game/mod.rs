@@ -382,6 +382,12 @@ impl Game {
                 dive.depth_hold = self.settings.depth_hold;
                 self.input.release_all();
                 self.last_scenario = Some(scenario);
+                // Compile the dive's pipelines now rather than freezing in
+                // its first second; its clock starts after.
+                if let Some(r) = &self.renderer {
+                    r.renderer.warm_up(&dive.scene(), r.format());
+                    self.last_frame = None;
+                }
                 self.dive = Some(dive);
                 self.results = None;
             }

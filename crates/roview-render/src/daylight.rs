@@ -377,4 +377,10 @@ impl DaylightField {
         self.baked = Some(key);
         true
     }
+
+    /// Forgets what the field was baked for, so the next frame bakes it
+    /// again (after `Renderer::warm_up`'s bake, made only to compile).
+    pub fn forget(&mut self) {
+        self.baked = None;
+    }
 }

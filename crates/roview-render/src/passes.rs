@@ -313,6 +313,79 @@ impl Renderer {
         drawn
     }
 
+    /// Compiles what the frames of `scene` drawn into `format` can need
+    /// before the first is shown: the pipelines for the camera above and
+    /// under the water and for both states of the daylight field
+    /// (structure comes into its box as the vehicle moves), and the
+    /// software rasteriser's own variants, which it builds at the first
+    /// draw, by drawing each case once into a small target (and baking the
+    /// daylight field once). A dive
+    /// then starts after this instead of freezing twice in its first
+    /// second (each scene pipeline costs ~60 ms to make on lavapipe, and
+    /// the first draw with it as much again). The auto exposure meters a
+    /// channel of its own here, so no camera's exposure moves.
+    pub fn warm_up(&self, scene: &RenderScene, format: wgpu::TextureFormat) {
+        let (w, h) = (64, 36);
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("warm-up"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let mut scene = scene.clone();
+        scene.auto_exposure = scene.auto_exposure.map(|_| WARM_UP_METER_CHANNEL);
+        let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
+        let key = self.display_key(&scene, w, h);
+        // Above and under the surface (the dive starts on the quay), with
+        // and without structure shading the daylight.
+        for (side_m, field) in [(1.0, false), (1.0, true), (-1.0, false), (-1.0, true)] {
+            scene.camera.position.y = scene.sea_level_y + side_m;
+            res.field_override = Some(field);
+            let mut encoder = self.device.create_command_encoder(&Default::default());
+            self.encode(
+                &mut res,
+                &mut encoder,
+                &scene,
+                key,
+                PostTo::View(&view, format),
+                false,
+            );
+            self.queue.submit([encoder.finish()]);
+        }
+        res.field_override = None;
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let at = DaylightField::placement(scene.camera.position);
+        res.warm_daylight(
+            &self.daylight,
+            (&self.queue, &mut encoder),
+            at,
+            scene.sea_level_y,
+        );
+        self.queue.submit([encoder.finish()]);
+        let _ = self.device.poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        });
+    }
+
+    /// Pipeline variants made so far (each is made once, on first use or
+    /// in `warm_up`).
+    pub fn pipelines_cached(&self) -> usize {
+        self.res
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .pipeline_count()
+    }
+
     /// Meshes held on the GPU between frames.
     pub fn meshes_cached(&self) -> usize {
         self.res
@@ -387,6 +460,7 @@ impl Renderer {
             field_at,
             scene.sea_level_y,
         );
+        let field = res.field_override.unwrap_or(field);
         let post_format = match post {
             PostTo::Nowhere => None,
             PostTo::Offscreen => Some(DISPLAY_FORMAT),
@@ -1108,6 +1182,10 @@ pub(crate) fn depth_pass<'e>(
         multiview_mask: None,
     })
 }
+
+/// The auto exposure's channel for `Renderer::warm_up`'s frames (no
+/// camera's).
+const WARM_UP_METER_CHANNEL: u32 = u32::MAX;
 
 /// The largest radius `snow.wgsl` draws a speck at anywhere in its box, m:
 /// its own disc, its circle of confusion, or three quarters of a pixel at

@@ -280,6 +280,9 @@ pub(crate) struct Resources {
     pub grid: Option<(wgpu::Buffer, wgpu::Buffer, Vec<crate::passes::GridPatch>)>,
     /// The daylight field and what it was baked for.
     pub daylight: Option<crate::daylight::DaylightField>,
+    /// Set only while `Renderer::warm_up` draws: the daylight field's
+    /// state to compile for, whatever shades it this frame.
+    pub field_override: Option<bool>,
 }
 
 impl Resources {
@@ -321,9 +324,36 @@ impl Resources {
         !shading.is_empty()
     }
 
+    /// Bakes the daylight field once for every structure mesh at `at`,
+    /// whatever its reach, and forgets it again: the software rasteriser
+    /// builds the bake's variants at its first draw (`Renderer::warm_up`).
+    pub fn warm_daylight(
+        &mut self,
+        pipelines: &crate::daylight::DaylightPipelines,
+        gpu: (&wgpu::Queue, &mut wgpu::CommandEncoder),
+        at: [f32; 4],
+        sea_level_y: f32,
+    ) {
+        let shading: Vec<(usize, &GpuMesh)> = self
+            .meshes
+            .iter()
+            .filter(|(_, g)| g.material.shades_daylight())
+            .map(|(k, g)| (*k, g))
+            .collect();
+        if let Some(field) = self.daylight.as_mut() {
+            field.update(pipelines, gpu, &shading, at, sea_level_y);
+            field.forget();
+        }
+    }
+
     /// The GPU copy of a mesh `sync_meshes` has seen.
     pub fn mesh(&self, mesh: &Arc<RenderMesh>) -> Option<&GpuMesh> {
         self.meshes.get(&(Arc::as_ptr(mesh) as usize))
+    }
+
+    /// Pipeline variants made so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
     }
 
     /// Meshes held on the GPU now.
