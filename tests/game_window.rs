@@ -99,8 +99,10 @@ fn the_menu_and_a_dive_start_render_and_quit_cleanly() {
         &[
             "--scenario",
             scenario.to_str().unwrap(),
+            // The dive warms the renderer up before its first frame (a
+            // few seconds in a debug build beside the other tests).
             "--quit-after-s",
-            "5",
+            "8",
             "--screenshot",
             dive_png.to_str().unwrap(),
         ],
