@@ -21,7 +21,7 @@ use crate::renderer::{
 };
 use crate::resources::{
     BEAM_DIVISOR, BindKey, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark, PipelineKey, Readback,
-    Resources, TargetKey, WaterKey, upload,
+    Resources, TargetKey, WaterKey, texture_2d, upload,
 };
 use crate::scene::{Material, MaterialFamily, Quality, QualityPreset, RenderScene, View};
 use crate::water_colour::WaterColour;
@@ -326,20 +326,13 @@ impl Renderer {
     /// channel of its own here, so no camera's exposure moves.
     pub fn warm_up(&self, scene: &RenderScene, format: wgpu::TextureFormat) {
         let (w, h) = (64, 36);
-        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("warm-up"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
+        let texture = texture_2d(
+            &self.device,
+            "warm-up",
+            (w, h),
+            (format, &[]),
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
         let view = texture.create_view(&Default::default());
         let mut scene = scene.clone();
         scene.auto_exposure = scene.auto_exposure.map(|_| WARM_UP_METER_CHANNEL);

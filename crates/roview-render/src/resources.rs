@@ -551,22 +551,34 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
     }
 }
 
+/// A plain 2D texture (one mip, one sample) that can also be viewed as
+/// `view_formats`.
+pub(crate) fn texture_2d(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    (format, view_formats): (wgpu::TextureFormat, &[wgpu::TextureFormat]),
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats,
+    })
+}
+
 fn make_targets(device: &wgpu::Device, (w, h, dw, dh): TargetKey) -> Targets {
     let texture = |label, width, height, format, usage| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-        })
+        texture_2d(device, label, (width, height), (format, &[]), usage)
     };
     let rw = wgpu::TextureUsages::RENDER_ATTACHMENT
         | wgpu::TextureUsages::COPY_SRC
@@ -686,12 +698,17 @@ impl Readback {
             .slice(..)
             .get_mapped_range()
             .map_err(|e| format!("{e:?}"))?;
+        Ok(self.unpadded(&data))
+    }
+
+    /// The rows of mapped `data` without their padding.
+    fn unpadded(&self, data: &[u8]) -> Vec<u8> {
         let mut out = Vec::with_capacity((self.used_bytes * self.height) as usize);
         for y in 0..self.height {
             let start = (y * self.row_bytes) as usize;
             out.extend_from_slice(&data[start..start + self.used_bytes as usize]);
         }
-        Ok(out)
+        out
     }
 
     /// Maps the buffer, waiting for the GPU, hands the padded rows
@@ -724,16 +741,7 @@ impl Readback {
     /// Maps the buffer, waiting for the GPU, and returns the rows; the
     /// buffer is unmapped again, so it can be reused.
     pub fn wait_rows(&self, device: &wgpu::Device) -> Result<Vec<u8>, String> {
-        self.buffer.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| e.to_string())?;
-        let rows = self.rows();
-        self.buffer.unmap();
-        rows
+        self.wait_mapped(device, |data| self.unpadded(data))
     }
 }
 

@@ -12,7 +12,7 @@
 
 use crate::passes::DisplayFrame;
 use crate::renderer::{RenderError, Renderer};
-use crate::resources::Readback;
+use crate::resources::{Readback, texture_2d};
 use crate::scene::RenderScene;
 
 /// What drawing a frame came to.
@@ -413,20 +413,13 @@ fn surface_config(
 /// The offscreen texture a pixel sink's frames are drawn into, and the
 /// buffer they are read back through (kept: one of each a window size).
 fn pixel_target(device: &wgpu::Device, (w, h): (u32, u32)) -> (wgpu::Texture, Readback) {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("window pixels"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: PIXELS_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[PIXELS_FORMAT.remove_srgb_suffix()],
-    });
+    let texture = texture_2d(
+        device,
+        "window pixels",
+        (w, h),
+        (PIXELS_FORMAT, &[PIXELS_FORMAT.remove_srgb_suffix()]),
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    );
     (texture, Readback::new(device, w, h, 4))
 }
 
