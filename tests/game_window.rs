@@ -327,6 +327,7 @@ fn the_games_stream_follows_each_dive_and_its_water() {
         return;
     }
     use std::io::{BufRead, BufReader};
+    use std::os::unix::process::CommandExt;
     use std::process::Stdio;
     let home = tempfile::tempdir().unwrap();
     let tug = home.path().join("tug-5m.toml");
@@ -361,12 +362,17 @@ fn the_games_stream_follows_each_dive_and_its_water() {
         .env("ROVIEW_DATA_DIR", home.path().join("data"))
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
+        // Its own process group, so the end of the test stops xvfb-run,
+        // the X server and the game together (killing xvfb-run alone left
+        // the server running after every run of the suite).
+        .process_group(0)
         .spawn()
         .expect("xvfb-run runs");
     struct Kill(std::process::Child);
     impl Drop for Kill {
         fn drop(&mut self) {
-            let _ = self.0.kill();
+            // SAFETY: signalling the test's own child's process group.
+            unsafe { libc::kill(-(self.0.id() as libc::pid_t), libc::SIGTERM) };
             let _ = self.0.wait();
         }
     }
