@@ -21,7 +21,11 @@
 //! readback for tools and tests (`Renderer::render`), the 8-bit display
 //! image at the quality's render scale (`render_display`, and the
 //! double-buffered asynchronous `Capture` for the mirror camera), and a
-//! window's swapchain (`render_to_view`).
+//! window (`WindowRenderer`: its swapchain on a GPU, or on a CPU adapter
+//! pixels handed to the binary's `FrameSink`, a shared-memory image).
+//! Before the passes, `culling` drops what the camera cannot see (meshes
+//! outside the frustum, the marine snow's cells out of view), and
+//! `Renderer::warm_up` builds a dive's pipelines before its first frame.
 
 mod capture;
 mod culling;
