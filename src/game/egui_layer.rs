@@ -7,12 +7,14 @@ use std::sync::Arc;
 
 use winit::window::Window;
 
+use crate::game::egui_painter::EguiPainter;
+
 /// The egui context with its winit input state and wgpu painter.
 pub struct EguiLayer {
     /// The context the UI code draws with.
     pub ctx: egui::Context,
     state: egui_winit::State,
-    painter: Option<(wgpu::TextureFormat, egui_wgpu::Renderer)>,
+    painter: Option<EguiPainter>,
     output: Option<egui::FullOutput>,
 }
 
@@ -79,49 +81,26 @@ impl EguiLayer {
             return;
         };
         let mut deltas = std::mem::take(&mut output.textures_delta);
-        if self.painter.as_ref().is_none_or(|(f, _)| *f != format) {
-            let renderer =
-                egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
-            self.painter = Some((format, renderer));
+        if self.painter.as_ref().is_none_or(|p| p.format() != format) {
+            self.painter = Some(EguiPainter::new(device, format));
         }
-        let Some((_, painter)) = self.painter.as_mut() else {
+        let Some(painter) = self.painter.as_mut() else {
             return;
         };
         let pixels_per_point = output.pixels_per_point;
-        let jobs = self.ctx.tessellate(output.shapes, pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [width, height],
-            pixels_per_point,
-        };
+        let primitives = self.ctx.tessellate(output.shapes, pixels_per_point);
         for (id, image_deltas) in &deltas.set {
             for delta in image_deltas {
                 painter.update_texture(device, queue, *id, delta);
             }
         }
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("egui"),
-        });
-        let extra = painter.update_buffers(device, queue, &mut encoder, &jobs, &screen);
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    resolve_target: None,
-                    depth_slice: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            painter.render(&mut pass.forget_lifetime(), &jobs, &screen);
-        }
-        queue.submit(extra.into_iter().chain([encoder.finish()]));
+        painter.paint(
+            (device, queue),
+            view,
+            (width, height),
+            pixels_per_point,
+            &primitives,
+        );
         for id in &deltas.free {
             painter.free_texture(id);
         }
@@ -131,7 +110,7 @@ impl EguiLayer {
 
 /// Ubuntu Light for text and Hack for numbers, from egui's own default set
 /// (the 0.37 package: 0.38's is missing from the registry).
-fn install_fonts(ctx: &egui::Context) {
+pub(crate) fn install_fonts(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::empty();
     let mut add = |name: &str, data: &'static [u8]| {
         fonts

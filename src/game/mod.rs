@@ -13,6 +13,7 @@ mod audio;
 mod devices;
 mod dive;
 mod egui_layer;
+mod egui_painter;
 mod hud;
 mod progress;
 
