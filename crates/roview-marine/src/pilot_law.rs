@@ -75,6 +75,57 @@ pub const DEPTH_LOCK_RATE_MPS: f64 = 0.1;
 /// a vehicle held against the seabed or under a hull does not wind it up.
 const DEPTH_INTEGRAL_LIMIT_N: f64 = 20.0;
 
+/// How far a translational stick may move from where it was while heading
+/// hold's integral built before the integral starts again: a quarter of
+/// full stick. Much of the steady yaw moment the integral takes out comes
+/// with the thrust the pilot asks for (the thrusters' asymmetry when one
+/// is lost; a frame driven into a quay wall at an angle, which the
+/// contact turns square to it): kept when the stick lets go, it would
+/// swing the vehicle past its heading by tens of degrees. A current's
+/// moment, which the stick does not set, builds again within a second or
+/// two (the hold's three poles at 2 rad/s).
+const HEADING_INTEGRAL_STICK_SPAN: f64 = 0.25;
+
+/// Heading error within which a swing back ([`SwingBack`]) is over and
+/// heading hold's integral integrates again, rad: 5°.
+const HEADING_INTEGRATION_BAND_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Heading hold's swing back after its integral restarted far off the
+/// heading (a vehicle let go off a wall it was driven into at an angle).
+/// Conditional integration (Åström & Hägglund, *Advanced PID Control*,
+/// 2006, §3.5): while the hold turns the vehicle back at the pace the yaw
+/// rate's limit allows, an integral built on the way only carries it past
+/// the heading; so it waits until the heading is within
+/// [`HEADING_INTEGRATION_BAND_RAD`], or the turn has stopped short of it
+/// (a steady moment the proportional term alone cannot match: the
+/// integral is then what brings it home), or a second passes without the
+/// vehicle starting to turn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SwingBack {
+    /// Not turning yet, for this long, s.
+    Waiting { for_s: f64 },
+    /// Turning back.
+    Turning,
+}
+
+impl SwingBack {
+    /// The state after a step with heading error `error_rad`; `None`
+    /// when the swing is over and the integral integrates again.
+    fn next(self, error_rad: f64, turning: bool, dt_s: f64) -> Option<Self> {
+        if error_rad.abs() < HEADING_INTEGRATION_BAND_RAD {
+            return None;
+        }
+        match (self, turning) {
+            (_, true) => Some(Self::Turning),
+            (Self::Turning, false) => None,
+            (Self::Waiting { for_s }, false) => {
+                let for_s = for_s + dt_s;
+                (for_s < 1.0).then_some(Self::Waiting { for_s })
+            }
+        }
+    }
+}
+
 /// Tunables of the pilot law. Gains are per controlled axis in the order
 /// (u, v, w, r).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -188,6 +239,11 @@ pub struct PilotLaw {
     filtered: [f64; 4],
     held_heading_rad: Option<f64>,
     heading_integral: f64,
+    /// The surge, sway and heave sticks while the integral built.
+    integral_sticks: [f64; 3],
+    /// Set while the hold swings the vehicle back after its integral
+    /// restarted: the integral waits.
+    swing_back: Option<SwingBack>,
     held_depth_m: Option<f64>,
     depth_integral: f64,
 }
@@ -200,6 +256,8 @@ impl PilotLaw {
             filtered: [0.0; 4],
             held_heading_rad: None,
             heading_integral: 0.0,
+            integral_sticks: [0.0; 3],
+            swing_back: None,
             held_depth_m: None,
             depth_integral: 0.0,
         }
@@ -285,7 +343,7 @@ impl PilotLaw {
                 gain * (command[k] - observation.nu_r[axis]) + vehicle.drag(axis, command[k]);
         }
         let fade_depth_m = p.surface_fade_depth_m;
-        tau_c[5] += self.hold_heading(raw[3], yaw_mode, observation, dt_s);
+        tau_c[5] += self.hold_heading(raw, yaw_mode, observation, dt_s);
         tau_c[2] += self.hold_depth(raw[2], heave_mode, observation, vehicle, dt_s);
         // Upward heave (negative Z) fades as the top nears the surface.
         if tau_c[2] < 0.0 {
@@ -296,18 +354,29 @@ impl PilotLaw {
 
     /// Heading hold's moment beside the rate damping: none while the pilot
     /// yaws or in [`YawMode::RateOnly`]; once a released stick's rotation
-    /// has stopped, a PI on the error to the heading it stopped at.
+    /// has stopped, a PI on the error to the heading it stopped at, whose
+    /// integral starts again when the translational sticks move (see
+    /// [`HEADING_INTEGRAL_STICK_SPAN`]).
     fn hold_heading(
         &mut self,
-        yaw_stick: f64,
+        raw: [f64; 4],
         yaw_mode: YawMode,
         observation: &PilotObservation,
         dt_s: f64,
     ) -> f64 {
         let p = &self.parameters;
-        if yaw_stick != 0.0 || yaw_mode == YawMode::RateOnly {
+        let translation = [raw[0], raw[1], raw[2]];
+        if (0..3)
+            .any(|k| (translation[k] - self.integral_sticks[k]).abs() > HEADING_INTEGRAL_STICK_SPAN)
+        {
+            self.heading_integral = 0.0;
+            self.integral_sticks = translation;
+            self.swing_back = Some(SwingBack::Waiting { for_s: 0.0 });
+        }
+        if raw[3] != 0.0 || yaw_mode == YawMode::RateOnly {
             self.held_heading_rad = None;
             self.heading_integral = 0.0;
+            self.swing_back = None;
             return 0.0;
         }
         let psi = observation.heading_rad;
@@ -326,7 +395,11 @@ impl PilotLaw {
         // vehicle held against structure does not wind it up.
         let [k_psi, k_i] = p.heading_hold_gains;
         let limit = 20.0 / k_i.max(1e-9);
-        self.heading_integral = (self.heading_integral + error * dt_s).clamp(-limit, limit);
+        let turning = observation.nu_r[5].abs() >= p.heading_lock_rate_radps;
+        self.swing_back = self.swing_back.and_then(|s| s.next(error, turning, dt_s));
+        if self.swing_back.is_none() {
+            self.heading_integral = (self.heading_integral + error * dt_s).clamp(-limit, limit);
+        }
         k_psi * error + k_i * self.heading_integral
     }
 

@@ -62,6 +62,11 @@ fn a_lost_thruster_under_full_surge_yaws_and_slows_as_the_allocation_predicts() 
         .map(|r| (r.heading_deg + 180.0).rem_euclid(360.0) - 180.0)
         .fold(0.0f64, f64::max);
     assert!(swing > 0.5, "the heading swung {swing}°");
+    // ...and the hold brings it back: its integral takes out the moment
+    // the three left make (without it, the proportional term alone would
+    // balance that 77° off).
+    let back = (at(&lost, 35.0).heading_deg + 180.0).rem_euclid(360.0) - 180.0;
+    assert!(back.abs() < 3.0, "15 s after the loss still {back:.1}° off");
     // The prediction: with the yaw moment held at nought, the three left
     // deliver 2/3 of the surge asked (roview_marine::thrusters), and the
     // pilot law asks more as the speed falls short.

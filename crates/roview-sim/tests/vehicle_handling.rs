@@ -384,3 +384,53 @@ fn the_camera_tilts_on_its_mount_and_the_vehicle_stays_level() {
     let (roll, pitch, _) = state.euler_rad();
     assert!(roll.abs() < 1e-6 && pitch.abs() < 1e-6);
 }
+
+/// Thrusting into a wall at 30° turns the vehicle square to it (the
+/// contact at the leading corner against the thrust line), against
+/// heading hold; released, the hold brings it back to its heading without
+/// swinging far past it. Caught: the hold's integral wound up to its
+/// limit while the wall held the heading 30° off, and the release spun
+/// the vehicle at the −37.5°/s yaw clamp to 62° past its heading, then
+/// back.
+#[test]
+fn released_off_a_wall_heading_hold_returns_without_swinging_past() {
+    for heading_deg in [30.0f64, 330.0] {
+        let mut config = SimConfig::open_water(VehicleParameters::roview());
+        config.start_position_m = DVec3::new(0.0, -5.0, 0.0);
+        config.start_heading_rad = heading_deg.to_radians();
+        // A wall along east–west, its face 4 m north of the start.
+        config.obstacles = vec![roview_sim::ObstacleSpec::Plate {
+            center_m: [0.0, -5.0, -4.25],
+            size_m: [30.0, 10.0, 0.5],
+            heading_deg: 90.0,
+        }];
+        let mut sim = Sim::new(config).unwrap();
+        let error = |h: f64| (h - heading_deg + 180.0).rem_euclid(360.0) - 180.0;
+        let pressed = run(&mut sim, sticks(1.0, 0.0, 0.0, 0.0), 8.0);
+        let off = error(pressed.last().unwrap().heading_deg);
+        assert!(
+            off.abs() > 15.0,
+            "{heading_deg}°: the wall turned it only {off:.1}°"
+        );
+        let released = run(&mut sim, sticks(0.0, 0.0, 0.0, 0.0), 10.0);
+        let peak_rate = released.iter().map(|r| r.r_dps.abs()).fold(0.0, f64::max);
+        // Past the heading: the error's sign opposite to where it started.
+        let past = released
+            .iter()
+            .map(|r| -error(r.heading_deg) * off.signum())
+            .fold(0.0, f64::max);
+        let last = error(released.last().unwrap().heading_deg);
+        assert!(
+            peak_rate < 30.0,
+            "{heading_deg}°: swung back at {peak_rate:.1}°/s"
+        );
+        assert!(
+            past < 15.0,
+            "{heading_deg}°: swung {past:.1}° past its heading"
+        );
+        assert!(
+            last.abs() < 4.0,
+            "{heading_deg}°: settled {last:.1}° off its heading"
+        );
+    }
+}
