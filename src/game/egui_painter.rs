@@ -10,6 +10,8 @@
 
 use std::collections::HashMap;
 
+use roview_render::layout;
+
 /// Bytes per vertex: position (2 × f32, points), uv (2 × f32), colour
 /// (4 × u8, premultiplied sRGB), as `egui::epaint::Vertex` lays them out.
 const VERTEX_BYTES: u64 = 20;
@@ -83,36 +85,13 @@ impl EguiPainter {
         });
         let screen_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("hud screen"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[layout::uniform_entry(0, wgpu::ShaderStages::VERTEX)],
         });
         let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("hud texture"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                layout::texture_entry(0, wgpu::TextureViewDimension::D2, true),
+                layout::sampler_entry(1),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -220,21 +199,14 @@ impl EguiPainter {
         (width, height): (u32, u32),
         options: egui::TextureOptions,
     ) -> HudTexture {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("egui"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            // egui's texels are sRGB-encoded and multiplied as they are.
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        // egui's texels are sRGB-encoded and multiplied as they are.
+        let texture = layout::texture_2d(
+            device,
+            "egui",
+            (width, height),
+            (wgpu::TextureFormat::Rgba8Unorm, &[]),
+            wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        );
         let filter = |f: egui::TextureFilter| match f {
             egui::TextureFilter::Nearest => wgpu::FilterMode::Nearest,
             egui::TextureFilter::Linear => wgpu::FilterMode::Linear,
@@ -297,22 +269,7 @@ impl EguiPainter {
         if !draws.is_empty() {
             let vertices = self.vertices.write(device, queue, &vertex_bytes);
             let indices = self.indices.write(device, queue, &index_bytes);
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    resolve_target: None,
-                    depth_slice: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = overlay_pass(&mut encoder, view);
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.screen_group, &[]);
             pass.set_vertex_buffer(0, vertices.slice(..));
@@ -329,6 +286,29 @@ impl EguiPainter {
         }
         queue.submit([encoder.finish()]);
     }
+}
+
+/// A render pass over `view` that keeps what is drawn there already.
+fn overlay_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("egui"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            resolve_target: None,
+            depth_slice: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 /// The frame's meshes as vertex and index bytes, and a draw for each mesh
@@ -403,10 +383,8 @@ fn hud_pipeline(
                 attributes: &attributes,
             })],
         },
-        primitive: wgpu::PrimitiveState {
-            cull_mode: None,
-            ..Default::default()
-        },
+        // Both windings: egui's meshes are not wound consistently.
+        primitive: Default::default(),
         depth_stencil: None,
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
@@ -497,20 +475,8 @@ mod tests {
     }
 
     fn target(device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::Texture {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: None,
-            size: wgpu::Extent3d {
-                width: SIZE.0,
-                height: SIZE.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        })
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        layout::texture_2d(device, "target", SIZE, (format, &[]), usage)
     }
 
     /// Clears `texture` to a blue-green like the water's, runs `paint` on
@@ -633,22 +599,7 @@ mod tests {
                 let mut encoder = device.create_command_encoder(&Default::default());
                 let extra = r.update_buffers(device, queue, &mut encoder, &primitives, &screen);
                 {
-                    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: None,
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view,
-                            resolve_target: None,
-                            depth_slice: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
+                    let pass = overlay_pass(&mut encoder, view);
                     r.render(&mut pass.forget_lifetime(), &primitives, &screen);
                 }
                 queue.submit(extra.into_iter().chain([encoder.finish()]));

@@ -14,6 +14,7 @@
 
 use glam::Vec3;
 
+use crate::layout::{texture_entry, uniform_entry};
 use crate::resources::{GpuMesh, Vertex, uniform_buffer};
 
 /// Cells per side of the field (scene.wgsl's `FIELD_CELLS`).
@@ -59,29 +60,11 @@ impl DaylightPipelines {
         });
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("daylight bake"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
         let occluder_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("daylight occluders"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
+            entries: &[texture_entry(0, wgpu::TextureViewDimension::D2, false)],
         });
         let layout = |label, groups: &[Option<&wgpu::BindGroupLayout>]| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -209,7 +192,7 @@ impl DaylightField {
         let texture = |label, width, height, format| {
             let usage =
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-            crate::resources::texture_2d(device, label, (width, height), (format, &[]), usage)
+            crate::layout::texture_2d(device, label, (width, height), (format, &[]), usage)
                 .create_view(&Default::default())
         };
         let occluders = texture(

@@ -26,11 +26,15 @@
 //! Before the passes, `culling` drops what the camera cannot see (meshes
 //! outside the frustum, the marine snow's cells out of view), and
 //! `Renderer::warm_up` builds a dive's pipelines before its first frame.
+//! `layout` has the descriptor shorthands the passes share with a front
+//! end's own overlay (the game's HUD painter draws with them on the
+//! renderer's device).
 
 mod capture;
 mod culling;
 mod daylight;
 pub mod harbour_scene;
+pub mod layout;
 mod lettering;
 mod passes;
 pub mod renderer;

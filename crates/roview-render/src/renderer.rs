@@ -5,6 +5,7 @@ use std::sync::Mutex;
 use roview_ocean::WaterOptics;
 
 use crate::daylight::DaylightPipelines;
+use crate::layout::{sampler_entry, texture_entry, uniform_entry};
 use crate::scene::{RenderScene, View};
 use crate::water_colour::WaterColour;
 
@@ -370,15 +371,11 @@ impl Renderer {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.surface).into()),
         });
-        let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
+        let uniform_entry = |binding| {
+            uniform_entry(
+                binding,
+                wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
+            )
         };
         let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
@@ -393,22 +390,8 @@ impl Renderer {
         let water_in_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("water volume"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D3,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                texture_entry(1, wgpu::TextureViewDimension::D3, true),
+                sampler_entry(2),
             ],
         });
         let empty_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -522,27 +505,15 @@ impl Renderer {
             bind_group_layouts: &[Some(&bind_layout), Some(&lamps_layout)],
             immediate_size: 0,
         });
-        let texture_entry = |binding, filterable| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
+        let texture_entry = |binding, filterable| {
+            texture_entry(binding, wgpu::TextureViewDimension::D2, filterable)
         };
         let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post"),
             entries: &[
                 texture_entry(0, true),
                 uniform_entry(1),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                sampler_entry(2),
                 texture_entry(4, false),
             ],
         });

@@ -551,30 +551,7 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
     }
 }
 
-/// A plain 2D texture (one mip, one sample) that can also be viewed as
-/// `view_formats`.
-pub(crate) fn texture_2d(
-    device: &wgpu::Device,
-    label: &str,
-    (width, height): (u32, u32),
-    (format, view_formats): (wgpu::TextureFormat, &[wgpu::TextureFormat]),
-    usage: wgpu::TextureUsages,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage,
-        view_formats,
-    })
-}
+pub(crate) use crate::layout::texture_2d;
 
 fn make_targets(device: &wgpu::Device, (w, h, dw, dh): TargetKey) -> Targets {
     let texture = |label, width, height, format, usage| {
