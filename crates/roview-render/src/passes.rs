@@ -20,8 +20,8 @@ use crate::renderer::{
     WINDOW_BOXES, WavesUniform, draw_range_m,
 };
 use crate::resources::{
-    BEAM_DIVISOR, BindKey, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark, PipelineKey, Readback,
-    Resources, TargetKey, WaterKey, texture_2d, upload,
+    BEAM_DIVISOR, BindKey, CUT_ABOVE_WATER_Y_M, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark,
+    PipelineKey, Readback, Resources, TargetKey, WaterKey, texture_2d, upload,
 };
 use crate::scene::{Material, MaterialFamily, Quality, QualityPreset, RenderScene, View};
 use crate::water_colour::WaterColour;
@@ -503,10 +503,16 @@ impl Renderer {
         // shadows and the daylight field keep the rest: they look from the
         // lamps and the sky).
         let planes = frustum_planes(glam::Mat4::from_cols_array_2d(&uniform.view_proj));
+        // From under the water, what stands out of it above the crests is
+        // hidden (`CUT_ABOVE_WATER_Y_M`): whole meshes, and the triangles
+        // of the rest above the cut.
+        let hidden_above = hidden_above_y(scene).filter(|_| !res.draw_hidden);
+        let low_only = hidden_above.is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M);
         let in_view: Vec<&GpuMesh> = meshes
             .iter()
             .copied()
             .filter(|m| sphere_in_frustum(&planes, m.centre, m.radius))
+            .filter(|m| hidden_above.is_none_or(|y| m.min.y <= y))
             .collect();
 
         let waves = waves_uniform(scene, &meshes);
@@ -569,7 +575,7 @@ impl Renderer {
             let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
             pass.set_pipeline(&self.prepass_pipeline);
             pass.set_bind_group(0, bind, &[]);
-            draw_meshes(&mut pass, &in_view);
+            draw_meshes(&mut pass, &in_view, low_only);
         }
         mark(encoder, Mark::Prepass);
         {
@@ -610,7 +616,7 @@ impl Renderer {
                     continue;
                 }
                 pass.set_pipeline(pipeline);
-                draw_meshes(&mut pass, &of_family);
+                draw_meshes(&mut pass, &of_family, low_only);
             }
             // The backdrop before the surface: seen from above, the sea
             // surface blends over the water behind it.
@@ -917,7 +923,7 @@ impl Renderer {
             let mut pass = depth_pass(encoder, &maps.layers[i], "shadow");
             pass.set_pipeline(&self.shadow_pipeline);
             pass.set_bind_group(0, vbind, &[]);
-            draw_meshes(&mut pass, meshes);
+            draw_meshes(&mut pass, meshes, false);
         }
         if !shadows {
             // Clear both layers so the bound map is defined.
@@ -932,6 +938,17 @@ impl Renderer {
             hard: pcf == 0,
         })
     }
+}
+
+/// For a camera under the water below every trough, the height above
+/// which structure is hidden from it, world y (see `CUT_ABOVE_WATER_Y_M`:
+/// the surface is opaque from below): the highest crest. `None` for a
+/// camera above the water or among the waves, or a frame without the
+/// surface.
+fn hidden_above_y(scene: &RenderScene) -> Option<f32> {
+    let crest_m = scene.swell.max_height_m() as f32 + 0.1;
+    let under = scene.camera.position.y < scene.sea_level_y - crest_m;
+    (under && scene.surface && scene.view == View::Final).then_some(scene.sea_level_y + crest_m)
 }
 
 /// One screen-covering triangle into `target` with `pipeline` and its
@@ -972,11 +989,21 @@ fn sampler_entry(binding: u32, sampler: &wgpu::Sampler) -> wgpu::BindGroupEntry<
     }
 }
 
-fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh]) {
+/// Draws `meshes`; `low_only`: only their triangles reaching down to
+/// `CUT_ABOVE_WATER_Y_M` (a camera under the water).
+fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh], low_only: bool) {
     for m in meshes {
+        let count = if low_only {
+            m.index_count_low
+        } else {
+            m.index_count
+        };
+        if count == 0 {
+            continue;
+        }
         pass.set_vertex_buffer(0, m.vertices.slice(..));
         pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..m.index_count, 0, 0..1);
+        pass.draw_indexed(0..count, 0, 0..1);
     }
 }
 
@@ -1383,5 +1410,66 @@ mod tests {
         assert_eq!(key(&s), (false, false), "low: no finest detail");
         s.quality = Quality::High;
         assert_eq!(key(&s), (false, true), "high");
+    }
+
+    /// From under the water, below the troughs, the triangles standing
+    /// above the crests are skipped and the picture is the one drawn with
+    /// them; among the waves and above the water nothing is skipped.
+    #[test]
+    fn under_the_water_what_stands_out_of_it_is_skipped_unseen() {
+        let renderer = match Renderer::new_headless() {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("skipped: {e}");
+                return;
+            }
+        };
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets/vessels/supply-vessel.toml");
+        let harbour = roview_vessel::Harbour::new(roview_vessel::Vessel::load(&path).unwrap());
+        let mut s = RenderScene::open_water(15.0);
+        s.meshes = crate::harbour_meshes(&harbour);
+        s.swell = roview_ocean::Ocean::new(roview_ocean::SeaPreset::Inspection).swell;
+        s.surface = true;
+        s.fouling_lof = 3;
+        // The view `render_frame` benches: the hull's side to the waterline.
+        s.camera = crate::Camera {
+            position: Vec3::new(-20.0, -3.0, 15.0),
+            forward: Vec3::new(0.3, 0.05, -1.0).normalize(),
+            up: Vec3::Y,
+            fov_y_deg: 60.0,
+        };
+        let draw = |s: &RenderScene, all: bool| {
+            renderer.res.lock().unwrap().draw_hidden = all;
+            let f = renderer.render(s, 160, 90).unwrap();
+            renderer.res.lock().unwrap().draw_hidden = false;
+            f
+        };
+        let differ = |a: &crate::renderer::Frame, b: &crate::renderer::Frame| {
+            a.radiance
+                .iter()
+                .zip(&b.radiance)
+                .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+                .fold(0.0f32, f32::max)
+        };
+        assert!(hidden_above_y(&s).is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M));
+        let (skipping, all) = (draw(&s, false), draw(&s, true));
+        assert_eq!(differ(&skipping, &all), 0.0, "the skipped triangles showed");
+        assert_eq!(skipping.range_m, all.range_m);
+        // Something stood above the cut: the hull and the quay are parted.
+        let parted = renderer
+            .res
+            .lock()
+            .unwrap()
+            .gpu_meshes()
+            .filter(|m| m.index_count_low > 0 && m.index_count_low < m.index_count)
+            .count();
+        assert!(parted >= 2, "{parted} meshes reach above the cut");
+        // Among the waves (above the lowest trough) and above the water,
+        // everything is drawn.
+        for y in [-0.2, 2.0] {
+            s.camera.position.y = y;
+            assert_eq!(hidden_above_y(&s), None, "camera at {y} m");
+        }
     }
 }

@@ -229,6 +229,10 @@ pub(crate) struct GpuMesh {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
+    /// The indices of the triangles with a corner at or below
+    /// [`CUT_ABOVE_WATER_Y_M`], which come first: a camera under the water
+    /// draws only these where the swell cannot reach the cut.
+    pub index_count_low: u32,
     pub centre: Vec3,
     pub radius: f32,
     /// What it is made of: its family picks the scene pipeline, fouling
@@ -283,9 +287,18 @@ pub(crate) struct Resources {
     /// Set only while `Renderer::warm_up` draws: the daylight field's
     /// state to compile for, whatever shades it this frame.
     pub field_override: Option<bool>,
+    /// Draw what a camera under the water cannot see too (tests compare
+    /// the pictures with and without the skipping).
+    pub draw_hidden: bool,
 }
 
 impl Resources {
+    /// The meshes on the GPU (tests).
+    #[cfg(test)]
+    pub fn gpu_meshes(&self) -> impl Iterator<Item = &GpuMesh> {
+        self.meshes.values()
+    }
+
     /// Uploads the meshes not yet on the GPU and forgets those the scene
     /// no longer holds anywhere.
     pub fn sync_meshes(&mut self, device: &wgpu::Device, meshes: &[Arc<RenderMesh>]) {
@@ -512,6 +525,16 @@ impl Resources {
     }
 }
 
+/// Where a mesh's triangles are parted, world y, m: above the crests of
+/// every harbour sea (the inspection swell's reach 0.21 m) over the sea
+/// level at y = 0. From under the water, below every trough, the sea
+/// surface is opaque (inside Snell's window it shows the sky and traces
+/// the silhouettes of what stands out of the water itself; outside it the
+/// water reflected), so the triangles wholly above can never show, and
+/// their shading would only be drawn over: the hull's freeboard, the
+/// quay's face and deck.
+pub(crate) const CUT_ABOVE_WATER_Y_M: f32 = 0.35;
+
 fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
     let vertices: Vec<Vertex> = (0..m.positions.len())
         .map(|i| Vertex {
@@ -523,7 +546,17 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
             ],
         })
         .collect();
-    let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
+    // The triangles reaching down to the cut first, each side in its order.
+    let wholly_above = |t: &&[u32; 3]| {
+        t.iter().all(|&i| {
+            m.positions
+                .get(i as usize)
+                .is_some_and(|p| p.y > CUT_ABOVE_WATER_Y_M)
+        })
+    };
+    let (above, low): (Vec<&[u32; 3]>, Vec<&[u32; 3]>) = m.triangles.iter().partition(wholly_above);
+    let index_count_low = 3 * low.len() as u32;
+    let indices: Vec<u32> = low.into_iter().chain(above).flatten().copied().collect();
     let (lo, hi) = m.positions.iter().fold(
         (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
@@ -543,6 +576,7 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
             wgpu::BufferUsages::INDEX,
         ),
         index_count: indices.len() as u32,
+        index_count_low,
         centre: 0.5 * (lo + hi),
         radius: 0.5 * lo.distance(hi),
         material: m.material,
