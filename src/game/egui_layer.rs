@@ -1,7 +1,8 @@
 //! egui over the window's frame: winit events in, the UI's triangles drawn
-//! into the swapchain view after the scene (the renderer's overlay hook),
-//! so the HUD never reaches the offscreen captures, the gallery or the
-//! stream. Fonts are installed here (egui 0.38 ships none by default).
+//! by the product's own painter (`egui_painter`) into the window's frame
+//! after the scene (the renderer's overlay hook), so the HUD never reaches
+//! the offscreen captures, the gallery or the stream. Fonts are installed
+//! here (egui 0.38 ships none by default).
 
 use std::sync::Arc;
 

@@ -24,7 +24,9 @@
 //! window (`WindowRenderer`: its swapchain on a GPU, or on a CPU adapter
 //! pixels handed to the binary's `FrameSink`, a shared-memory image).
 //! Before the passes, `culling` drops what the camera cannot see (meshes
-//! outside the frustum, the marine snow's cells out of view), and
+//! outside the frustum, the marine snow's cells out of view; from under
+//! the water, the triangles standing above the crests, which the opaque
+//! surface hides: `resources::CUT_ABOVE_WATER_Y_M`), and
 //! `Renderer::warm_up` builds a dive's pipelines before its first frame.
 //! `layout` has the descriptor shorthands the passes share with a front
 //! end's own overlay (the game's HUD painter draws with them on the
