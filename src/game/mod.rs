@@ -693,7 +693,9 @@ impl Game {
         }
         let mut marks = [Instant::now(); 5];
         // The dive's fixed steps.
+        let window_mirrors = self.window_mirrors_stream();
         if running && let Some(dive) = self.dive.as_mut() {
+            dive.dive.take_stream_pictures_from_window(window_mirrors);
             let watched = self.sonar_shown || self.stream.is_some();
             if let Some(sonar) = dive.dive.sonar_mut() {
                 sonar.set_active(watched);
@@ -782,7 +784,8 @@ impl Game {
         if quit_now && self.args.screenshot.is_some() {
             let _ = renderer.read_next_frame();
         }
-        let presented = renderer.present(&scene, Some(&mut paint));
+        let mirror = (self.dive.as_mut()).and_then(|d| d.dive.take_window_copy());
+        let presented = renderer.present_mirrored(&scene, Some(&mut paint), mirror);
         let shot = quit_now.then(|| renderer.take_read_frame()).flatten();
         if let Err(e) = presented {
             return self.fail(event_loop, e.into());
@@ -817,6 +820,23 @@ impl Game {
         if let Some(w) = &self.window {
             w.request_redraw();
         }
+    }
+
+    /// Whether the stream's pictures can be taken from the window's own
+    /// frames: the window shows the pilot's camera (the stream's), its
+    /// frames can be copied, and its shape is the stream's (within 1%).
+    fn window_mirrors_stream(&self) -> bool {
+        let (Some(dive), Some(renderer), Some((_, options))) =
+            (&self.dive, &self.renderer, &self.stream)
+        else {
+            return false;
+        };
+        let (w, h) = renderer.size();
+        let (sw, sh) = options.size_px;
+        let aspect = |w: u32, h: u32| w as f64 / h.max(1) as f64;
+        dive.camera == CameraKind::Fpv
+            && renderer.can_copy_frames()
+            && (aspect(w, h) / aspect(sw, sh) - 1.0).abs() < 0.01
     }
 
     /// The sonar's fan texture for the HUD when it is shown, with its

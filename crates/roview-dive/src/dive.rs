@@ -234,6 +234,20 @@ impl Dive {
         Ok(events)
     }
 
+    /// Whether the front end's window shows the stream's camera and gives
+    /// the stream its pictures (`StreamFeed::take_pictures_from_window`).
+    pub fn take_stream_pictures_from_window(&mut self, on: bool) {
+        if let Some(feed) = self.setup.feed.as_mut() {
+            feed.take_pictures_from_window(on);
+        }
+    }
+
+    /// The stream's picture due, to take from the window's frame
+    /// (`StreamFeed::take_window_copy`).
+    pub fn take_window_copy(&mut self) -> Option<roview_render::MirrorCopy<'_>> {
+        self.setup.feed.as_mut()?.take_window_copy()
+    }
+
     /// One fixed step. A physics failure ends the dive (outcome
     /// [`Outcome::NonFinite`]) rather than failing the driver; errors are
     /// the outputs' and the renderer's.

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use roview_mission::MissionResults;
-use roview_render::{Capture, Renderer, View};
+use roview_render::{Capture, MirrorCopy, Renderer, View};
 use roview_sim::{Sim, Telemetry};
 use roview_stream::{DiveResult, Phase, Stream, TelemetrySnapshot};
 
@@ -49,6 +49,11 @@ pub struct StreamFeed {
     frame_pictures: Option<bool>,
     options: FeedOptions,
     capture: Capture,
+    /// The front end's window shows the mirror camera's view and takes
+    /// the stream's pictures from its own frames (`take_window_copy`).
+    from_window: bool,
+    /// The tag of a picture due, to be taken from the window's next frame.
+    window_copy_due: Option<u64>,
     next_frame_s: f64,
     wall_start: Instant,
     tag: u64,
@@ -65,6 +70,8 @@ impl StreamFeed {
             frame_pictures: None,
             options,
             capture: Capture::new(),
+            from_window: false,
+            window_copy_due: None,
             next_frame_s: 0.0,
             wall_start: Instant::now(),
             tag: 0,
@@ -77,6 +84,30 @@ impl StreamFeed {
     /// each).
     pub fn one_picture_per_frame(&mut self, within: bool) {
         self.frame_pictures = within.then_some(false);
+    }
+
+    /// Whether the front end's window shows what the mirror camera sees
+    /// (the FPV, HUD aside, at the stream's aspect) and hands the
+    /// stream its own frames (`take_window_copy`), instead of the feed
+    /// rendering the camera a second time: half the drawing on a machine
+    /// without a GPU. The picture is then the window's frame after the
+    /// step it fell due at, at most a frame later.
+    pub fn take_pictures_from_window(&mut self, on: bool) {
+        self.from_window = on;
+        if !on {
+            self.window_copy_due = None;
+        }
+    }
+
+    /// The picture due, to take from the window's frame before its HUD
+    /// (`WindowRenderer::present_mirrored`); once.
+    pub fn take_window_copy(&mut self) -> Option<MirrorCopy<'_>> {
+        let tag = self.window_copy_due.take()?;
+        Some(MirrorCopy {
+            capture: &mut self.capture,
+            size: self.options.size_px,
+            tag,
+        })
     }
 
     /// The stream fed.
@@ -123,8 +154,12 @@ impl StreamFeed {
         if let Some(asked) = self.frame_pictures.as_mut() {
             *asked = true;
         }
-        let scene = builder.scene(sim, CameraKind::Fpv, View::Final);
         self.tag += 1;
+        if self.from_window {
+            self.window_copy_due = Some(self.tag);
+            return Ok(());
+        }
+        let scene = builder.scene(sim, CameraKind::Fpv, View::Final);
         let (w, h) = self.options.size_px;
         // Skipped when both readback slots are still busy: the dive goes on.
         self.capture.request(renderer, &scene, w, h, self.tag)?;

@@ -10,6 +10,7 @@
 //! put through shared memory costs a few. Takes any `wgpu::SurfaceTarget`
 //! (the binary gives it a winit window); this crate knows no windowing.
 
+use crate::capture::Capture;
 use crate::passes::DisplayFrame;
 use crate::renderer::{RenderError, Renderer};
 use crate::resources::{Readback, texture_2d};
@@ -34,6 +35,19 @@ pub enum Presented {
 /// and size.
 pub type Overlay<'a> = dyn FnMut(&wgpu::Device, &wgpu::Queue, &wgpu::TextureView, wgpu::TextureFormat, (u32, u32))
     + 'a;
+
+/// A frame for another camera to take from the window's own, after the
+/// scene and before the overlay (`Capture::request_copy`): the mirror
+/// camera of the instructor's stream, where it sees what the window shows,
+/// without drawing the scene twice.
+pub struct MirrorCopy<'a> {
+    /// The capture the copy goes into.
+    pub capture: &'a mut Capture,
+    /// Its size, px.
+    pub size: (u32, u32),
+    /// The caller's tag of the frame.
+    pub tag: u64,
+}
 
 /// Puts finished frames on a window as pixels (for CPU adapters; see the
 /// module's doc).
@@ -151,6 +165,18 @@ impl WindowRenderer {
         }
     }
 
+    /// Whether a `MirrorCopy` can be taken of the window's frames (their
+    /// textures can be sampled: always where they go out as pixels; where
+    /// the swapchain allows it otherwise).
+    pub fn can_copy_frames(&self) -> bool {
+        match &self.output {
+            Output::Surface { config, .. } => {
+                config.usage.contains(wgpu::TextureUsages::TEXTURE_BINDING)
+            }
+            Output::Pixels { .. } => true,
+        }
+    }
+
     /// Whether frames reach the window as pixels through a `FrameSink`.
     pub fn presents_pixels(&self) -> bool {
         matches!(self.output, Output::Pixels { .. })
@@ -200,9 +226,21 @@ impl WindowRenderer {
         scene: &RenderScene,
         overlay: Option<&mut Overlay<'_>>,
     ) -> Result<Presented, RenderError> {
+        self.present_mirrored(scene, overlay, None)
+    }
+
+    /// The same, and `mirror` taken from the frame before the overlay
+    /// (ignored where `can_copy_frames` is false).
+    pub fn present_mirrored(
+        &mut self,
+        scene: &RenderScene,
+        overlay: Option<&mut Overlay<'_>>,
+        mirror: Option<MirrorCopy<'_>>,
+    ) -> Result<Presented, RenderError> {
+        let mirror = mirror.filter(|_| self.can_copy_frames());
         match &self.output {
-            Output::Surface { .. } => self.present_to_surface(scene, overlay),
-            Output::Pixels { .. } => self.present_pixels(scene, overlay),
+            Output::Surface { .. } => self.present_to_surface(scene, overlay, mirror),
+            Output::Pixels { .. } => self.present_pixels(scene, overlay, mirror),
         }
     }
 
@@ -210,6 +248,7 @@ impl WindowRenderer {
         &mut self,
         scene: &RenderScene,
         overlay: Option<&mut Overlay<'_>>,
+        mirror: Option<MirrorCopy<'_>>,
     ) -> Result<Presented, RenderError> {
         let Output::Surface { surface, config } = &self.output else {
             unreachable!("called for the swapchain only");
@@ -231,7 +270,7 @@ impl WindowRenderer {
             }
         };
         let overlay_format = config.view_formats.first().copied();
-        let meshes_drawn = self.draw(scene, overlay, &texture.texture, overlay_format);
+        let meshes_drawn = self.draw(scene, (overlay, mirror), &texture.texture, overlay_format)?;
         if std::mem::take(&mut self.read_next) {
             self.read = Some(self.read_back(&texture.texture, meshes_drawn)?);
         }
@@ -243,6 +282,7 @@ impl WindowRenderer {
         &mut self,
         scene: &RenderScene,
         overlay: Option<&mut Overlay<'_>>,
+        mirror: Option<MirrorCopy<'_>>,
     ) -> Result<Presented, RenderError> {
         let Output::Pixels { texture, .. } = &self.output else {
             unreachable!("called for pixels only");
@@ -250,10 +290,10 @@ impl WindowRenderer {
         let texture = texture.clone();
         let meshes_drawn = self.draw(
             scene,
-            overlay,
+            (overlay, mirror),
             &texture,
             Some(PIXELS_FORMAT.remove_srgb_suffix()),
-        );
+        )?;
         let Output::Pixels { sink, readback, .. } = &mut self.output else {
             unreachable!("called for pixels only");
         };
@@ -283,16 +323,17 @@ impl WindowRenderer {
         Ok(Presented::Shown { meshes_drawn })
     }
 
-    /// Draws the scene into `texture` (in the output's format) and the
-    /// overlay over it (through `overlay_format`, its non-sRGB view where
-    /// it has one). Returns the meshes drawn.
+    /// Draws the scene into `texture` (in the output's format), takes the
+    /// mirror's copy, and draws the overlay over it (through
+    /// `overlay_format`, its non-sRGB view where it has one). Returns the
+    /// meshes drawn.
     fn draw(
         &self,
         scene: &RenderScene,
-        overlay: Option<&mut Overlay<'_>>,
+        (overlay, mirror): (Option<&mut Overlay<'_>>, Option<MirrorCopy<'_>>),
         texture: &wgpu::Texture,
         overlay_format: Option<wgpu::TextureFormat>,
-    ) -> usize {
+    ) -> Result<usize, RenderError> {
         let format = self.format();
         let view = texture.create_view(&wgpu::TextureViewDescriptor {
             format: Some(format),
@@ -300,6 +341,10 @@ impl WindowRenderer {
         });
         let (w, h) = self.size();
         let meshes_drawn = self.renderer.render_to_view(scene, &view, format, w, h);
+        if let Some(m) = mirror {
+            m.capture
+                .request_copy(&self.renderer, texture, m.size, m.tag)?;
+        }
         if let Some(draw) = overlay {
             let format = overlay_format.unwrap_or(format);
             let overlay_view = texture.create_view(&wgpu::TextureViewDescriptor {
@@ -314,7 +359,7 @@ impl WindowRenderer {
                 (w, h),
             );
         }
-        meshes_drawn
+        Ok(meshes_drawn)
     }
 
     /// Asks for the next presented frame to be read back (what the window
@@ -398,6 +443,10 @@ fn surface_config(
     if caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
         config.usage |= wgpu::TextureUsages::COPY_SRC;
     }
+    // Sampled for the stream's mirror copy (`MirrorCopy`) where allowed.
+    if caps.usages.contains(wgpu::TextureUsages::TEXTURE_BINDING) {
+        config.usage |= wgpu::TextureUsages::TEXTURE_BINDING;
+    }
     // The overlay (egui) writes gamma-encoded colours itself, so it draws
     // through a non-sRGB view of the same texture.
     let linear = format.remove_srgb_suffix();
@@ -418,7 +467,9 @@ fn pixel_target(device: &wgpu::Device, (w, h): (u32, u32)) -> (wgpu::Texture, Re
         "window pixels",
         (w, h),
         (PIXELS_FORMAT, &[PIXELS_FORMAT.remove_srgb_suffix()]),
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::TEXTURE_BINDING,
     );
     (texture, Readback::new(device, w, h, 4))
 }

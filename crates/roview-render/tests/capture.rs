@@ -58,3 +58,77 @@ fn polling_never_blocks_and_eventually_delivers() {
     assert_eq!(f.tag, 7);
     assert_eq!(f.rgba.len(), 64 * 36 * 4);
 }
+
+/// A `w × h` window-like frame (BGRA, sRGB, sampleable) of `bgra` rows.
+fn drawn_frame(r: &Renderer, (w, h): (u32, u32), bgra: &[u8]) -> wgpu::Texture {
+    let (device, queue) = r.device();
+    let size = wgpu::Extent3d {
+        width: w,
+        height: h,
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("drawn frame"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Bgra8UnormSrgb,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        texture.as_image_copy(),
+        bgra,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4 * w),
+            rows_per_image: Some(h),
+        },
+        size,
+    );
+    texture
+}
+
+#[test]
+fn a_drawn_frame_is_resampled_in_linear_light_the_right_way_up() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (128u32, 72u32);
+    // Top half: one-pixel columns of black and white; bottom half: an
+    // orange (sRGB 255, 128, 0), stored as BGRA.
+    let bgra: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .flat_map(|(x, y)| match (y < h / 2, x % 2 == 0) {
+            (true, true) => [255, 255, 255, 255],
+            (true, false) => [0, 0, 0, 255],
+            (false, _) => [0, 128, 255, 255],
+        })
+        .collect();
+    let frame = drawn_frame(&r, (w, h), &bgra);
+    let mut capture = Capture::new();
+    assert!(capture.request_copy(&r, &frame, (64, 36), 4).unwrap());
+    assert!(capture.request_copy(&r, &frame, (64, 36), 5).unwrap());
+    assert!(
+        !capture.request_copy(&r, &frame, (64, 36), 6).unwrap(),
+        "a third copy while both slots are in flight is skipped"
+    );
+    let got = capture.wait(&r).unwrap().expect("a frame");
+    assert_eq!((got.tag, got.width, got.height), (5, 64, 36));
+    let px = |x: usize, y: usize| &got.rgba[(y * 64 + x) * 4..][..4];
+    // Half size: each pixel is the mean of a white and a black column in
+    // linear light, 0.5, which sRGB encodes as 188 (a mean of the encoded
+    // values would be 128).
+    for &(x, y) in &[(3, 2), (40, 15)] {
+        for &c in &px(x, y)[..3] {
+            assert!(c.abs_diff(188) <= 2, "top at ({x}, {y}): {:?}", px(x, y));
+        }
+    }
+    // The bottom keeps its colour, in RGBA order.
+    for &(x, y) in &[(3, 30), (60, 20)] {
+        let p = px(x, y);
+        assert!(
+            p[0] >= 253 && p[1].abs_diff(128) <= 1 && p[2] <= 1 && p[3] == 255,
+            "bottom at ({x}, {y}): {p:?}"
+        );
+    }
+}
