@@ -1,7 +1,9 @@
 // A finished frame resampled to another size: the instructor's stream
 // taken from the window's own frame before its HUD is drawn over it,
-// instead of rendering the same camera a second time. One bilinear tap
-// (at half size it averages each 2×2 block exactly). Standalone.
+// instead of rendering the same camera a second time. Four bilinear taps
+// a quarter of an output pixel off its centre: a box over the pixel's
+// footprint down to a quarter of the frame's size (at half size each 2×2
+// block exactly). Standalone.
 
 @group(0) @binding(0) var frame: texture_2d<f32>;
 @group(0) @binding(1) var frame_sampler: sampler;
@@ -23,5 +25,11 @@ fn vs_resample(@builtin(vertex_index) i: u32) -> Out {
 
 @fragment
 fn fs_resample(in: Out) -> @location(0) vec4<f32> {
-    return vec4<f32>(textureSampleLevel(frame, frame_sampler, in.uv, 0.0).rgb, 1.0);
+    let d = 0.25 * vec2<f32>(dpdx(in.uv.x), dpdy(in.uv.y));
+    let e = vec2<f32>(d.x, -d.y);
+    let sum = textureSampleLevel(frame, frame_sampler, in.uv + d, 0.0).rgb
+        + textureSampleLevel(frame, frame_sampler, in.uv - d, 0.0).rgb
+        + textureSampleLevel(frame, frame_sampler, in.uv + e, 0.0).rgb
+        + textureSampleLevel(frame, frame_sampler, in.uv - e, 0.0).rgb;
+    return vec4<f32>(0.25 * sum, 1.0);
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use roview_dive::{CameraKind, Control, Dive, DiveEvents, DiveSetup, StreamFeed};
-use roview_game::{GalleryImage, InputMapper, ReelHeld};
+use roview_game::{GalleryImage, InputMapper, PilotCamera, ReelHeld};
 use roview_marine::{HeaveMode, YawMode};
 use roview_render::{Quality, RenderScene, Renderer};
 use roview_sim::{Command, Lamps, Reel, Scenario};
@@ -111,13 +111,28 @@ impl GameDive {
         self.dive.scene(self.camera)
     }
 
-    /// The next camera (the pilot's "camera view" button).
-    pub fn next_camera(&mut self) {
-        self.camera = match self.camera {
-            CameraKind::Fpv => CameraKind::Chase,
-            CameraKind::Chase => CameraKind::Orbit,
-            CameraKind::Orbit => CameraKind::Fpv,
+    /// The camera shown, as the settings keep it.
+    pub fn pilot_camera(&self) -> PilotCamera {
+        match self.camera {
+            CameraKind::Chase => PilotCamera::Chase,
+            CameraKind::Fpv => PilotCamera::Fpv,
+            CameraKind::Orbit => PilotCamera::Orbit,
+        }
+    }
+
+    /// Shows `camera`.
+    pub fn set_pilot_camera(&mut self, camera: PilotCamera) {
+        self.camera = match camera {
+            PilotCamera::Chase => CameraKind::Chase,
+            PilotCamera::Fpv => CameraKind::Fpv,
+            PilotCamera::Orbit => CameraKind::Orbit,
         };
+    }
+
+    /// The next camera (the pilot's "camera view" button): chase, orbit,
+    /// FPV.
+    pub fn next_camera(&mut self) {
+        self.set_pilot_camera(self.pilot_camera().next());
     }
 
     /// Toggles the lamps (from the next step).

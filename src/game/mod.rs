@@ -137,6 +137,9 @@ struct Game {
     cue: Option<(String, Instant)>,
     /// The instructor's stream, fed by each dive in turn.
     stream: Option<(Arc<Stream>, FeedOptions)>,
+    /// Whether the stream's pictures were last taken from the window's
+    /// frames (logged when it changes).
+    window_mirrors: Option<bool>,
     last_frame: Option<Instant>,
     opened: Option<Instant>,
     first_frame: bool,
@@ -254,6 +257,7 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
         sonar_texture: None,
         cue,
         stream,
+        window_mirrors: None,
         last_frame: None,
         opened: None,
         first_frame: true,
@@ -381,6 +385,7 @@ impl Game {
                 });
                 dive.heading_hold = self.settings.heading_hold;
                 dive.depth_hold = self.settings.depth_hold;
+                dive.set_pilot_camera(self.settings.camera);
                 self.input.release_all();
                 self.last_scenario = Some(scenario);
                 // Compile the dive's pipelines now rather than freezing in
@@ -631,6 +636,7 @@ impl Game {
             Action::NextCamera => {
                 if let Some(d) = self.dive.as_mut() {
                     d.next_camera();
+                    self.settings.camera = d.pilot_camera();
                 }
             }
             _ => {}
@@ -694,6 +700,17 @@ impl Game {
         let mut marks = [Instant::now(); 5];
         // The dive's fixed steps.
         let window_mirrors = self.window_mirrors_stream();
+        let streamed_dive = self.stream.is_some() && self.dive.is_some();
+        if streamed_dive && self.window_mirrors != Some(window_mirrors) {
+            self.window_mirrors = Some(window_mirrors);
+            tracing::info!(
+                "the stream's pictures: {}",
+                match window_mirrors {
+                    true => "the window's frames, without the HUD",
+                    false => "the pilot's camera drawn for the stream",
+                }
+            );
+        }
         if running && let Some(dive) = self.dive.as_mut() {
             dive.dive.take_stream_pictures_from_window(window_mirrors);
             let watched = self.sonar_shown || self.stream.is_some();

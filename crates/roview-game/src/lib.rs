@@ -40,5 +40,5 @@ pub use results_view::{
     ResultsLayout, ResultsView, mm_ss,
 };
 pub use screen::{Screen, ScreenEvent, Screens, Transition};
-pub use settings::{HudToggles, Settings, fouling_description};
+pub use settings::{HudToggles, PilotCamera, Settings, fouling_description};
 pub use settings_store::{Loaded, SettingsStore};

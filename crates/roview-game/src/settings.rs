@@ -42,6 +42,30 @@ impl Default for HudToggles {
     }
 }
 
+/// The camera a dive is flown on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PilotCamera {
+    /// The vehicle seen from behind and above: a first dive's view.
+    #[default]
+    Chase,
+    /// The vehicle's own camera, as a real pilot flies.
+    Fpv,
+    /// A camera circling the vehicle.
+    Orbit,
+}
+
+impl PilotCamera {
+    /// The next in the pilot's "camera view" cycle: chase, orbit, FPV.
+    pub fn next(self) -> Self {
+        match self {
+            Self::Chase => Self::Orbit,
+            Self::Orbit => Self::Fpv,
+            Self::Fpv => Self::Chase,
+        }
+    }
+}
+
 /// Everything the player can choose, as stored in `settings.toml`.
 ///
 /// Values read from a file may be out of range; [`Settings::validated`]
@@ -87,6 +111,10 @@ pub struct Settings {
     /// its slight negative trim); off, a released stick leaves the
     /// vehicle to settle, sinking gently.
     pub depth_hold: bool,
+    /// The camera a dive starts on: the one the pilot last chose (the
+    /// camera-view button cycles chase, orbit, FPV); chase for a first
+    /// dive.
+    pub camera: PilotCamera,
     /// Master volume, 0–1: 0.8, leaving headroom.
     pub volume: f64,
     /// Sound off.
@@ -115,6 +143,7 @@ impl Default for Settings {
             squared_response: true,
             heading_hold: true,
             depth_hold: true,
+            camera: PilotCamera::Chase,
             volume: 0.8,
             muted: false,
             hud: HudToggles::default(),
@@ -320,6 +349,33 @@ mod tests {
         assert!(partial.hud.telemetry);
         assert_eq!(partial.vessel, "harbour-tug");
         assert_eq!(partial.quality, Quality::Medium);
+    }
+
+    #[test]
+    fn the_camera_is_written_lowercase_and_cycles_through_all_three() {
+        let text = toml::to_string(&Settings {
+            camera: PilotCamera::Fpv,
+            ..Settings::default()
+        })
+        .unwrap();
+        assert!(text.contains("camera = \"fpv\""), "{text}");
+        let read: Settings = toml::from_str("camera = \"orbit\"\n").unwrap();
+        assert_eq!(read.camera, PilotCamera::Orbit);
+        assert_eq!(Settings::default().camera, PilotCamera::Chase);
+        let mut seen = vec![PilotCamera::Chase];
+        for _ in 0..3 {
+            seen.push(seen.last().unwrap().next());
+        }
+        assert_eq!(
+            seen,
+            [
+                PilotCamera::Chase,
+                PilotCamera::Orbit,
+                PilotCamera::Fpv,
+                PilotCamera::Chase
+            ]
+        );
+        assert!(toml::from_str::<Settings>("camera = \"periscope\"\n").is_err());
     }
 
     #[test]

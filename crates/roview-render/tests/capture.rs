@@ -132,3 +132,27 @@ fn a_drawn_frame_is_resampled_in_linear_light_the_right_way_up() {
         );
     }
 }
+
+#[test]
+fn a_frame_copied_at_a_quarter_of_its_size_is_averaged_over_each_pixel() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (128u32, 72u32);
+    // Columns white, black, black, black: at a quarter of the size each
+    // pixel covers one of each run of four, a mean of 0.25 in linear
+    // light, which sRGB encodes as 137 (one bilinear tap at the pixel's
+    // centre falls between two black columns: 0).
+    let bgra: Vec<u8> = (0..h)
+        .flat_map(|_| (0..w).map(|x| x % 4 == 0))
+        .flat_map(|white| if white { [255; 4] } else { [0, 0, 0, 255] })
+        .collect();
+    let frame = drawn_frame(&r, (w, h), &bgra);
+    let mut capture = Capture::new();
+    assert!(capture.request_copy(&r, &frame, (32, 18), 1).unwrap());
+    let got = capture.wait(&r).unwrap().expect("a frame");
+    for px in got.rgba.chunks_exact(4) {
+        assert!(
+            px[..3].iter().all(|c| c.abs_diff(137) <= 3),
+            "a pixel {px:?}, not the mean of its four columns"
+        );
+    }
+}
