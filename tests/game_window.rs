@@ -313,8 +313,9 @@ fn mean_rgb_jpeg(jpeg: &[u8]) -> [f64; 3] {
     sum.map(|s| s / n)
 }
 
-/// The stream follows the dive: the game with `--stream` dives (on the
-/// pilot's camera, the stream's pictures taken from the window) on the tug
+/// The stream follows the dive: the game with `--stream` dives (the
+/// launch on the chase camera, the stream's pictures drawn for it; then
+/// on the pilot's camera, the pictures the window's own) on the tug
 /// in 5 m water, then ("Fly again", pressed by the rota after 1 s on the
 /// results) on the patrol boat in 35 m water. Each dive gives the stream
 /// its own water (the murky harbour's snapshot has less blue over red than
@@ -335,15 +336,6 @@ fn the_games_stream_follows_each_dive_and_its_water() {
     std::fs::write(
         &tug,
         "duration_s = 12.0\nvessel = \"harbour-tug\"\nvisibility_m = 5.0\n[render]\nquality = \"low\"\n",
-    )
-    .unwrap();
-    // Flown on the pilot's camera, the one the stream shows: the stream's
-    // pictures are the window's own frames (the feed renders the camera
-    // itself for the chase camera, as headless runs do).
-    std::fs::create_dir_all(home.path().join("config")).unwrap();
-    std::fs::write(
-        home.path().join("config/settings.toml"),
-        "camera = \"fpv\"\n",
     )
     .unwrap();
     let patrol = home.path().join("patrol-35m.toml");

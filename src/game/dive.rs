@@ -17,6 +17,24 @@ use crate::app_error::AppError;
 /// The game's photographs, px: the stream's default 960×540.
 const GALLERY_PX: (u32, u32) = (960, 540);
 
+/// The dive's camera of a settings' choice.
+fn kind_of(camera: PilotCamera) -> CameraKind {
+    match camera {
+        PilotCamera::Chase => CameraKind::Chase,
+        PilotCamera::Fpv => CameraKind::Fpv,
+        PilotCamera::Orbit => CameraKind::Orbit,
+    }
+}
+
+/// The settings' choice of a dive's camera.
+fn camera_of(camera: CameraKind) -> PilotCamera {
+    match camera {
+        CameraKind::Chase => PilotCamera::Chase,
+        CameraKind::Fpv => PilotCamera::Fpv,
+        CameraKind::Orbit => PilotCamera::Orbit,
+    }
+}
+
 /// A dive in progress, as the game flies it.
 pub struct GameDive {
     /// The dive.
@@ -28,8 +46,11 @@ pub struct GameDive {
     /// The lamps (the pilot's switch; a command, so the survey and a
     /// replay see them).
     pub lamps: Lamps,
-    /// The camera shown.
+    /// The camera shown: the chase camera while the vehicle is deployed
+    /// from the quay, then `pilot_camera`.
     pub camera: CameraKind,
+    /// The camera flown once the pilot has control (the settings').
+    pub pilot_camera: PilotCamera,
     /// Whose record the dive goes into, if anyone's.
     pub trainee: Option<String>,
 }
@@ -60,6 +81,7 @@ impl GameDive {
             heading_hold: true,
             depth_hold: true,
             camera: CameraKind::Chase,
+            pilot_camera: PilotCamera::Fpv,
             trainee: None,
             dive,
         })
@@ -91,7 +113,8 @@ impl GameDive {
     }
 
     /// Advances by a frame of wall time, the pilot's inputs as each
-    /// step's command; at hand-over the camera goes to the pilot's view.
+    /// step's command; at hand-over the camera goes to the pilot's
+    /// (`pilot_camera`).
     pub fn advance(
         &mut self,
         frame: Duration,
@@ -101,7 +124,7 @@ impl GameDive {
         let command = self.command(input);
         let events = self.dive.advance(frame, Some(&command), renderer)?;
         if events.handed_over {
-            self.camera = CameraKind::Fpv;
+            self.camera = kind_of(self.pilot_camera);
         }
         Ok(events)
     }
@@ -111,28 +134,11 @@ impl GameDive {
         self.dive.scene(self.camera)
     }
 
-    /// The camera shown, as the settings keep it.
-    pub fn pilot_camera(&self) -> PilotCamera {
-        match self.camera {
-            CameraKind::Chase => PilotCamera::Chase,
-            CameraKind::Fpv => PilotCamera::Fpv,
-            CameraKind::Orbit => PilotCamera::Orbit,
-        }
-    }
-
-    /// Shows `camera`.
-    pub fn set_pilot_camera(&mut self, camera: PilotCamera) {
-        self.camera = match camera {
-            PilotCamera::Chase => CameraKind::Chase,
-            PilotCamera::Fpv => CameraKind::Fpv,
-            PilotCamera::Orbit => CameraKind::Orbit,
-        };
-    }
-
     /// The next camera (the pilot's "camera view" button): chase, orbit,
-    /// FPV.
+    /// FPV; the one flown from then on, hand-over included.
     pub fn next_camera(&mut self) {
-        self.set_pilot_camera(self.pilot_camera().next());
+        self.pilot_camera = camera_of(self.camera).next();
+        self.camera = kind_of(self.pilot_camera);
     }
 
     /// Toggles the lamps (from the next step).
@@ -179,6 +185,36 @@ mod tests {
     }
 
     const FRAME: Duration = Duration::from_nanos(33_333_333);
+
+    /// The launch is watched on the chase camera whatever the pilot flies;
+    /// at hand-over the camera goes to the pilot's choice, and the
+    /// camera-view button cycles it, the choice following.
+    #[test]
+    fn hand_over_goes_to_the_pilots_camera_and_the_button_cycles_it() {
+        let mut d = dive();
+        d.pilot_camera = PilotCamera::Orbit;
+        let input = InputMapper::new(Default::default());
+        assert_eq!(d.camera, CameraKind::Chase);
+        let mut frames = 0;
+        while !d.dive.pilot_enabled() {
+            assert_eq!(d.camera, CameraKind::Chase, "left the launch's camera");
+            d.advance(FRAME, &input, None).unwrap();
+            frames += 1;
+            assert!(frames < 300, "control never handed over");
+        }
+        assert!(frames > 30, "handed over at once");
+        assert_eq!(d.camera, CameraKind::Orbit);
+        d.next_camera();
+        assert_eq!(
+            (d.camera, d.pilot_camera),
+            (CameraKind::Fpv, PilotCamera::Fpv)
+        );
+        d.next_camera();
+        assert_eq!(
+            (d.camera, d.pilot_camera),
+            (CameraKind::Chase, PilotCamera::Chase)
+        );
+    }
 
     /// The pilot's sticks are ignored until the deploy sequence hands over
     /// control, then become the commands; the camera goes to the pilot's

@@ -385,7 +385,7 @@ impl Game {
                 });
                 dive.heading_hold = self.settings.heading_hold;
                 dive.depth_hold = self.settings.depth_hold;
-                dive.set_pilot_camera(self.settings.camera);
+                dive.pilot_camera = self.settings.camera;
                 self.input.release_all();
                 self.last_scenario = Some(scenario);
                 // Compile the dive's pipelines now rather than freezing in
@@ -636,7 +636,7 @@ impl Game {
             Action::NextCamera => {
                 if let Some(d) = self.dive.as_mut() {
                     d.next_camera();
-                    self.settings.camera = d.pilot_camera();
+                    self.settings.camera = d.pilot_camera;
                 }
             }
             _ => {}

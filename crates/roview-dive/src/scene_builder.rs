@@ -255,6 +255,11 @@ impl SceneBuilder {
         if self.lights_on(sim) {
             scene.mount_lamp_rig(fpv, forward);
         }
+        // The daylight field round the vehicle for the cameras near it, so
+        // the window's chase camera and the stream's FPV share one (the
+        // orbit camera abeam a vessel may be far from the vehicle).
+        let near_vehicle = !(camera == CameraKind::Orbit && sim.harbour().is_some());
+        scene.daylight_anchor = near_vehicle.then_some(p);
         scene
     }
 }
@@ -356,5 +361,23 @@ mod tests {
             }
         }
         assert!(checked > 500, "only {checked} moments under water");
+    }
+
+    /// The FPV and the chase camera (the stream's and the window's, drawn
+    /// in one frame) place the daylight field round the vehicle, so they
+    /// share it; the orbit camera abeam the vessel places it round itself.
+    #[test]
+    fn the_vehicles_cameras_share_the_daylight_fields_anchor() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets/scenarios/hull-survey.toml");
+        let scenario = roview_sim::Scenario::load(&path).expect("the shipped survey");
+        let dive = crate::Dive::of_scenario(&scenario, crate::DiveSetup::quiet("survey")).unwrap();
+        let vehicle = dive.sim().vehicle_state().position_m.as_vec3();
+        for camera in [CameraKind::Fpv, CameraKind::Chase] {
+            let scene = dive.scene(camera);
+            assert_eq!(scene.daylight_anchor, Some(vehicle), "{camera:?}");
+            assert_ne!(scene.camera.position, vehicle, "{camera:?}");
+        }
+        assert_eq!(dive.scene(CameraKind::Orbit).daylight_anchor, None);
     }
 }

@@ -46,10 +46,10 @@ impl Default for HudToggles {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PilotCamera {
-    /// The vehicle seen from behind and above: a first dive's view.
-    #[default]
+    /// The vehicle seen from behind and above.
     Chase,
     /// The vehicle's own camera, as a real pilot flies.
+    #[default]
     Fpv,
     /// A camera circling the vehicle.
     Orbit,
@@ -111,9 +111,11 @@ pub struct Settings {
     /// its slight negative trim); off, a released stick leaves the
     /// vehicle to settle, sinking gently.
     pub depth_hold: bool,
-    /// The camera a dive starts on: the one the pilot last chose (the
-    /// camera-view button cycles chase, orbit, FPV); chase for a first
-    /// dive.
+    /// The camera flown once the vehicle is in the water and the pilot
+    /// has control (the launch from the quay is watched on the chase
+    /// camera): the one the pilot last chose (the camera-view button
+    /// cycles chase, orbit, FPV); the vehicle's own camera at first, as a
+    /// real pilot flies.
     pub camera: PilotCamera,
     /// Master volume, 0–1: 0.8, leaving headroom.
     pub volume: f64,
@@ -143,7 +145,7 @@ impl Default for Settings {
             squared_response: true,
             heading_hold: true,
             depth_hold: true,
-            camera: PilotCamera::Chase,
+            camera: PilotCamera::Fpv,
             volume: 0.8,
             muted: false,
             hud: HudToggles::default(),
@@ -361,7 +363,7 @@ mod tests {
         assert!(text.contains("camera = \"fpv\""), "{text}");
         let read: Settings = toml::from_str("camera = \"orbit\"\n").unwrap();
         assert_eq!(read.camera, PilotCamera::Orbit);
-        assert_eq!(Settings::default().camera, PilotCamera::Chase);
+        assert_eq!(Settings::default().camera, PilotCamera::Fpv);
         let mut seen = vec![PilotCamera::Chase];
         for _ in 0..3 {
             seen.push(seen.last().unwrap().next());

@@ -176,6 +176,8 @@ pub(crate) struct DaylightField {
     occluders_bind: wgpu::BindGroup,
     field: wgpu::TextureView,
     baked: Option<FieldKey>,
+    /// Bakes so far (tests).
+    bakes: u64,
 }
 
 impl DaylightField {
@@ -222,6 +224,7 @@ impl DaylightField {
             occluders_bind,
             field,
             baked: None,
+            bakes: 0,
         }
     }
 
@@ -345,7 +348,14 @@ impl DaylightField {
         }
         encoder.pop_debug_group();
         self.baked = Some(key);
+        self.bakes += 1;
         true
+    }
+
+    /// Bakes so far.
+    #[cfg(test)]
+    pub fn bakes(&self) -> u64 {
+        self.bakes
     }
 
     /// Forgets what the field was baked for, so the next frame bakes it

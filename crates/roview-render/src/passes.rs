@@ -356,7 +356,7 @@ impl Renderer {
         }
         res.field_override = None;
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        let at = DaylightField::placement(scene.camera.position);
+        let at = DaylightField::placement(field_anchor(&scene));
         res.warm_daylight(
             &self.daylight,
             (&self.queue, &mut encoder),
@@ -445,7 +445,7 @@ impl Renderer {
         };
         mark(encoder, Mark::Start);
         // The daylight field, baked again only when what shades it moved.
-        let field_at = DaylightField::placement(scene.camera.position);
+        let field_at = DaylightField::placement(field_anchor(scene));
         let field = res.update_daylight(
             &self.daylight,
             (queue, encoder),
@@ -945,6 +945,12 @@ impl Renderer {
 /// the surface is opaque from below): the highest crest. `None` for a
 /// camera above the water or among the waves, or a frame without the
 /// surface.
+/// The point the frame's daylight field is placed round: the scene's
+/// anchor (the vehicle), else the camera.
+fn field_anchor(scene: &RenderScene) -> Vec3 {
+    scene.daylight_anchor.unwrap_or(scene.camera.position)
+}
+
 fn hidden_above_y(scene: &RenderScene) -> Option<f32> {
     let crest_m = scene.swell.max_height_m() as f32 + 0.1;
     let under = scene.camera.position.y < scene.sea_level_y - crest_m;
@@ -1471,5 +1477,55 @@ mod tests {
             s.camera.position.y = y;
             assert_eq!(hidden_above_y(&s), None, "camera at {y} m");
         }
+    }
+
+    /// Two cameras a few metres apart drawn in turn (the window's chase
+    /// camera and the stream's FPV) on either side of one of the field's
+    /// snap lines: placed round each camera the daylight field is baked
+    /// again for every frame; placed round their shared anchor (the
+    /// vehicle), once.
+    #[test]
+    fn cameras_sharing_an_anchor_share_the_daylight_field() {
+        let renderer = match Renderer::new_headless() {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("skipped: {e}");
+                return;
+            }
+        };
+        // A quay wall standing in the water, shading the daylight.
+        let wall = crate::scene::box_render_mesh(
+            Vec3::new(-30.0, -4.0, 0.0),
+            Vec3::new(1.0, 6.0, 20.0),
+            Material::Concrete,
+        );
+        let vehicle = Vec3::new(-22.8, -2.5, 0.0);
+        let at = |x: f32, anchor: Option<Vec3>| {
+            let mut s = RenderScene::open_water(15.0);
+            s.meshes = vec![wall.clone()];
+            s.camera.position = Vec3::new(x, -2.0, 0.0);
+            s.daylight_anchor = anchor;
+            s
+        };
+        // The snap line at x = −24 m between the two cameras.
+        assert_ne!(
+            DaylightField::placement(Vec3::new(-22.8, 0.0, 0.0)),
+            DaylightField::placement(Vec3::new(-25.8, 0.0, 0.0))
+        );
+        let bakes = || {
+            let res = renderer.res.lock().unwrap();
+            res.daylight.as_ref().map_or(0, |f| f.bakes())
+        };
+        let count = |anchor: Option<Vec3>| {
+            let start = bakes();
+            for _ in 0..3 {
+                for x in [-22.8, -25.8] {
+                    renderer.render_display(&at(x, anchor), 64, 36).unwrap();
+                }
+            }
+            bakes() - start
+        };
+        assert_eq!(count(None), 6, "each camera's own field, each frame");
+        assert!(count(Some(vehicle)) <= 1, "one field for both");
     }
 }

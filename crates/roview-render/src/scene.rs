@@ -339,6 +339,12 @@ pub struct RenderScene {
     /// The video link is down: the picture is the topside's "no video"
     /// screen (an instructor's fault).
     pub video_lost: bool,
+    /// The point the daylight field is placed round, world (it snaps to a
+    /// 16 m grid): the vehicle, so that its cameras a few metres apart (the
+    /// window's chase camera and the stream's FPV, drawn in one frame)
+    /// share one field instead of each baking its own where they straddle
+    /// a snap line; `None`: the camera.
+    pub daylight_anchor: Option<Vec3>,
 }
 
 impl RenderScene {
@@ -372,6 +378,7 @@ impl RenderScene {
             view: View::Final,
             dome_fog: 0.0,
             video_lost: false,
+            daylight_anchor: None,
         }
     }
 }
