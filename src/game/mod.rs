@@ -841,19 +841,17 @@ impl Game {
 
     /// Whether the stream's pictures can be taken from the window's own
     /// frames: the window shows the pilot's camera (the stream's), its
-    /// frames can be copied, and its shape is the stream's (within 1%).
+    /// frames can be copied, and they suit the stream's size
+    /// (`frame_serves_copy`: its shape, no smaller).
     fn window_mirrors_stream(&self) -> bool {
         let (Some(dive), Some(renderer), Some((_, options))) =
             (&self.dive, &self.renderer, &self.stream)
         else {
             return false;
         };
-        let (w, h) = renderer.size();
-        let (sw, sh) = options.size_px;
-        let aspect = |w: u32, h: u32| w as f64 / h.max(1) as f64;
         dive.camera == CameraKind::Fpv
             && renderer.can_copy_frames()
-            && (aspect(w, h) / aspect(sw, sh) - 1.0).abs() < 0.01
+            && roview_render::frame_serves_copy(renderer.size(), options.size_px)
     }
 
     /// The sonar's fan texture for the HUD when it is shown, with its

@@ -62,4 +62,4 @@ pub use scene::{
 };
 pub use vehicle_scene::{UMBILICAL_DRAWN_RADIUS_M, umbilical_mesh, vehicle_meshes};
 pub use water_colour::WaterColour;
-pub use window::{FrameSink, MirrorCopy, Overlay, Presented, WindowRenderer};
+pub use window::{FrameSink, MirrorCopy, Overlay, Presented, WindowRenderer, frame_serves_copy};

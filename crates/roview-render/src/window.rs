@@ -49,6 +49,17 @@ pub struct MirrorCopy<'a> {
     pub tag: u64,
 }
 
+/// Whether a window's frame of `window_px` can be a `MirrorCopy` of
+/// `copy_px`: the same shape (within 1%, so nothing is stretched or
+/// cropped) and at least as large (a copy is never enlarged, which would
+/// blur what a camera drawn at the copy's size shows sharp).
+pub fn frame_serves_copy(window_px: (u32, u32), copy_px: (u32, u32)) -> bool {
+    let aspect = |(w, h): (u32, u32)| f64::from(w) / f64::from(h.max(1));
+    (aspect(window_px) / aspect(copy_px) - 1.0).abs() < 0.01
+        && window_px.0 >= copy_px.0
+        && window_px.1 >= copy_px.1
+}
+
 /// Puts finished frames on a window as pixels (for CPU adapters; see the
 /// module's doc).
 pub trait FrameSink {
@@ -488,6 +499,19 @@ fn rgba_of_bgra_rows(rows: &[u8], stride_px: u32, (w, h): (u32, u32)) -> Vec<u8>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_window_frame_serves_a_copy_of_its_shape_no_larger() {
+        assert!(frame_serves_copy((1280, 720), (960, 540)));
+        assert!(frame_serves_copy((1920, 1080), (960, 540)));
+        assert!(frame_serves_copy((960, 540), (960, 540)));
+        // A window a pixel off 16:9 still serves.
+        assert!(frame_serves_copy((1280, 721), (960, 540)));
+        // Another shape, or smaller than the copy: drawn for it instead.
+        assert!(!frame_serves_copy((1000, 700), (960, 540)));
+        assert!(!frame_serves_copy((1280, 720), (1920, 1080)));
+        assert!(!frame_serves_copy((640, 480), (640, 360)));
+    }
 
     #[test]
     fn bgra_rows_with_padding_become_tight_rgba() {
