@@ -76,6 +76,9 @@ impl App {
         let now = Instant::now();
         let frame = self.last.map_or(Duration::ZERO, |t| now - t);
         self.last = Some(now);
+        if let Some(r) = &self.renderer {
+            self.dive.take_stream_pictures_from(r, self.args.camera);
+        }
         let lent = self.renderer.as_ref().map(|r| &r.renderer);
         self.dive.advance(frame, None, lent)?;
         Ok(())
@@ -92,7 +95,8 @@ impl App {
             tracing::warn!("shader reload failed, keeping the last good pipelines: {e}");
         }
         let scene = self.dive.scene(self.args.camera);
-        match renderer.present(&scene, None) {
+        let mirror = self.dive.take_window_copy();
+        match renderer.present_mirrored(&scene, None, mirror) {
             Ok(Presented::Shown { .. }) => {
                 self.presented += 1;
                 if self.presented == MEMORY_BASELINE_FRAMES {

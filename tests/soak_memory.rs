@@ -118,7 +118,12 @@ fn soak_view_memory_stays_flat_over_1000_frames() {
         .args(["view", "--scenario"])
         .arg(&scenario)
         .args(["--size", "320x180", "--frames", "1000"])
-        .env("RUST_LOG", "warn")
+        // Streaming the pilot's camera it shows: each stream frame is a
+        // copy of the window's (the copies' textures, bind groups and
+        // readbacks must not pile up).
+        .args(["--camera", "fpv", "--render", "--stream", "127.0.0.1:0"])
+        .args(["--stream-size", "160x90"])
+        .env("RUST_LOG", "info")
         .output()
         .expect("xvfb-run runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -137,6 +142,11 @@ fn soak_view_memory_stays_flat_over_1000_frames() {
         .next()
         .and_then(|g| g.trim_end_matches(" MB)").parse().ok())
         .unwrap_or_else(|| panic!("unreadable {line}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("the stream's pictures: the window's frames"),
+        "the stream drew its own pictures: {stderr}"
+    );
     assert!(stdout.contains("presented 1000 frames"), "{stdout}");
     assert!(growth <= GROWTH_LIMIT_MB, "{line}");
 }

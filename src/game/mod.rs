@@ -137,9 +137,6 @@ struct Game {
     cue: Option<(String, Instant)>,
     /// The instructor's stream, fed by each dive in turn.
     stream: Option<(Arc<Stream>, FeedOptions)>,
-    /// Whether the stream's pictures were last taken from the window's
-    /// frames (logged when it changes).
-    window_mirrors: Option<bool>,
     last_frame: Option<Instant>,
     opened: Option<Instant>,
     first_frame: bool,
@@ -257,7 +254,6 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
         sonar_texture: None,
         cue,
         stream,
-        window_mirrors: None,
         last_frame: None,
         opened: None,
         first_frame: true,
@@ -699,20 +695,10 @@ impl Game {
         }
         let mut marks = [Instant::now(); 5];
         // The dive's fixed steps.
-        let window_mirrors = self.window_mirrors_stream();
-        let streamed_dive = self.stream.is_some() && self.dive.is_some();
-        if streamed_dive && self.window_mirrors != Some(window_mirrors) {
-            self.window_mirrors = Some(window_mirrors);
-            tracing::info!(
-                "the stream's pictures: {}",
-                match window_mirrors {
-                    true => "the window's frames, without the HUD",
-                    false => "the pilot's camera drawn for the stream",
-                }
-            );
-        }
         if running && let Some(dive) = self.dive.as_mut() {
-            dive.dive.take_stream_pictures_from_window(window_mirrors);
+            if let Some(r) = &self.renderer {
+                dive.dive.take_stream_pictures_from(r, dive.camera);
+            }
             let watched = self.sonar_shown || self.stream.is_some();
             if let Some(sonar) = dive.dive.sonar_mut() {
                 sonar.set_active(watched);
@@ -837,21 +823,6 @@ impl Game {
         if let Some(w) = &self.window {
             w.request_redraw();
         }
-    }
-
-    /// Whether the stream's pictures can be taken from the window's own
-    /// frames: the window shows the pilot's camera (the stream's), its
-    /// frames can be copied, and they suit the stream's size
-    /// (`frame_serves_copy`: its shape, no smaller).
-    fn window_mirrors_stream(&self) -> bool {
-        let (Some(dive), Some(renderer), Some((_, options))) =
-            (&self.dive, &self.renderer, &self.stream)
-        else {
-            return false;
-        };
-        dive.camera == CameraKind::Fpv
-            && renderer.can_copy_frames()
-            && roview_render::frame_serves_copy(renderer.size(), options.size_px)
     }
 
     /// The sonar's fan texture for the HUD when it is shown, with its

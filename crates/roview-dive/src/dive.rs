@@ -242,6 +242,17 @@ impl Dive {
         }
     }
 
+    /// Lets `window`, showing `camera`, give the stream its pictures where
+    /// it can (`StreamFeed::take_pictures_from`); whether it does (false
+    /// without a stream).
+    pub fn take_stream_pictures_from(
+        &mut self,
+        window: &roview_render::WindowRenderer,
+        camera: CameraKind,
+    ) -> bool {
+        (self.setup.feed.as_mut()).is_some_and(|f| f.take_pictures_from(window, camera))
+    }
+
     /// The stream's picture due, to take from the window's frame
     /// (`StreamFeed::take_window_copy`).
     pub fn take_window_copy(&mut self) -> Option<roview_render::MirrorCopy<'_>> {

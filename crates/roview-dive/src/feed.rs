@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use roview_mission::MissionResults;
-use roview_render::{Capture, MirrorCopy, Renderer, View};
+use roview_render::{Capture, MirrorCopy, Renderer, View, WindowRenderer, frame_serves_copy};
 use roview_sim::{Sim, Telemetry};
 use roview_stream::{DiveResult, Phase, Stream, TelemetrySnapshot};
 
@@ -54,6 +54,8 @@ pub struct StreamFeed {
     from_window: bool,
     /// The tag of a picture due, to be taken from the window's next frame.
     window_copy_due: Option<u64>,
+    /// Where the pictures come from, as last logged.
+    source_said: Option<bool>,
     next_frame_s: f64,
     wall_start: Instant,
     tag: u64,
@@ -72,6 +74,7 @@ impl StreamFeed {
             capture: Capture::new(),
             from_window: false,
             window_copy_due: None,
+            source_said: None,
             next_frame_s: 0.0,
             wall_start: Instant::now(),
             tag: 0,
@@ -93,10 +96,33 @@ impl StreamFeed {
     /// without a GPU. The picture is then the window's frame after the
     /// step it fell due at, at most a frame later.
     pub fn take_pictures_from_window(&mut self, on: bool) {
+        if self.source_said != Some(on) {
+            self.source_said = Some(on);
+            tracing::info!(
+                "the stream's pictures: {}",
+                match on {
+                    true => "the window's frames, without the HUD",
+                    false => "the pilot's camera drawn for the stream",
+                }
+            );
+        }
         self.from_window = on;
         if !on {
             self.window_copy_due = None;
         }
+    }
+
+    /// Takes the pictures from `window` (`take_pictures_from_window`)
+    /// where it can give them: it shows the FPV (the stream's camera)
+    /// as `camera`, its frames can be copied, and they are of the stream's
+    /// shape and no smaller (`frame_serves_copy`). Returns whether it
+    /// does.
+    pub fn take_pictures_from(&mut self, window: &WindowRenderer, camera: CameraKind) -> bool {
+        let on = camera == CameraKind::Fpv
+            && window.can_copy_frames()
+            && frame_serves_copy(window.size(), self.options.size_px);
+        self.take_pictures_from_window(on);
+        on
     }
 
     /// The picture due, to take from the window's frame before its HUD
