@@ -147,8 +147,14 @@ fn fs_surface(v: SurfaceOut) -> FragmentOut {
     let body = veil_along(-1.0, 1e4) * exp(frame.diffuse.rgb * max(frame.attenuation.w - frame.camera.y, 0.0));
     var lit = body;
     if (dot(air, air) > 0.0) {
-        let cos_w = clamp(dot(d, -down_n), 0.0, 1.0);
-        let f = schlick(cos_w);
+        // Schlick's approximation takes the angle on the thinner side,
+        // the air's, when light crosses from the denser (Schlick 1994;
+        // with the water's angle the reflectance stays near 0.02 up to
+        // the critical angle and the window's rim cut off hard, in
+        // pixel steps): the reflectance rises to 1 as the ray nears the
+        // critical angle, so the rim fades into the total reflection.
+        let cos_t = clamp(dot(air, -down_n), 0.0, 1.0);
+        let f = schlick(cos_t);
         var seen = sky(air);
         let box = hits_box(v.world, air);
         if (box >= 0.0) {

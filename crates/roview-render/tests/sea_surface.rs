@@ -63,8 +63,12 @@ fn from_below_the_sky_shows_only_inside_snells_window() {
 /// The edge of Snell's window, px from the image centre, along `n`
 /// azimuths of an upward view `f` of focal length `focal_px`: walking out
 /// from the centre, the first radius (to a quarter pixel, bilinear) past
-/// which the luminance stays under half way between the window's middle
-/// and the totally reflecting water beyond its edge.
+/// which the luminance stays within a tenth of the way from the totally
+/// reflecting water beyond the edge to the window's middle. The rim is
+/// soft (the surface's reflectance rises to 1 over the last degrees
+/// before the critical angle), so the half-way point would move with the
+/// brightness of the sky seen at the rim; the last tenth lies within a
+/// fraction of a degree of where the transmission ends.
 fn window_edge_radii(f: &roview_render::Frame, focal_px: f32, n: usize) -> Vec<f32> {
     let lum = |x: f32, y: f32| {
         let (x0, y0) = (x.floor(), y.floor());
@@ -88,7 +92,7 @@ fn window_edge_radii(f: &roview_render::Frame, focal_px: f32, n: usize) -> Vec<f
                 .map(|i| at(a, (1.35 + 0.02 * i as f32) * r0))
                 .sum::<f32>()
                 / 8.0;
-            let half = 0.5 * (inside + beyond);
+            let half = beyond + 0.1 * (inside - beyond);
             let steps: Vec<f32> = (0..)
                 .map(|i| 0.5 * r0 + 0.25 * i as f32)
                 .take_while(|r| *r < 1.5 * r0)
@@ -166,6 +170,74 @@ fn snells_window_is_distorted_by_the_swell() {
         assert!(
             (deg - 48.6).abs() < 4.0,
             "{what}: the window's edge at {deg:.1}° from the vertical, not near 48.6°"
+        );
+    }
+}
+
+/// Unpolarised Fresnel transmittance from water (n = 1.333) into air at
+/// `theta_deg` from the normal (Hecht, Optics, §4.6): 0 beyond the
+/// critical angle.
+fn fresnel_transmittance_water_to_air(theta_deg: f64) -> f64 {
+    let n = 1.333f64;
+    let (sin_i, cos_i) = theta_deg.to_radians().sin_cos();
+    let sin_t = n * sin_i;
+    if sin_t >= 1.0 {
+        return 0.0;
+    }
+    let cos_t = (1.0 - sin_t * sin_t).sqrt();
+    let rs = (n * cos_i - cos_t) / (n * cos_i + cos_t);
+    let rp = (cos_i - n * cos_t) / (cos_i + n * cos_t);
+    1.0 - 0.5 * (rs * rs + rp * rp)
+}
+
+/// Looking up through a still surface, the window's rim fades as the
+/// surface's reflectance rises toward the critical angle, as Fresnel's
+/// equations have it: the light let through at 46° and at 48.3° from the
+/// vertical, over that at 40° (above what the totally reflecting water
+/// beyond the rim shows), within 0.15 of Fresnel's ratios (0.86 and
+/// 0.48; the sky seen through the rim is not quite as bright as at 40°).
+/// A rim cut off hard at the critical angle lets nearly all of it through
+/// at 48.3°.
+#[test]
+fn snells_windows_rim_fades_as_fresnel_has_it() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let size = 513u32;
+    let fov_deg = 120.0f32;
+    let focal_px = (size as f32 / 2.0) / (fov_deg / 2.0).to_radians().tan();
+    let mut scene = RenderScene::open_water(35.0);
+    scene.swell = Ocean::new(SeaPreset::Still).swell;
+    scene.camera = Camera {
+        position: Vec3::new(0.0, -3.0, 0.0),
+        forward: Vec3::Y,
+        up: Vec3::NEG_Z,
+        fov_y_deg: fov_deg,
+    };
+    let f = r.render(&scene, size, size).unwrap();
+    let c = (size as f32 - 1.0) / 2.0;
+    // Mean luminance at `deg` from the vertical over four azimuths.
+    let at = |deg: f64| {
+        let radius = focal_px * (deg as f32).to_radians().tan();
+        (0..4)
+            .map(|k| {
+                let a = k as f32 * std::f32::consts::FRAC_PI_2 + 0.3;
+                let q = f.at(
+                    (c + radius * a.cos()).round() as u32,
+                    (c + radius * a.sin()).round() as u32,
+                );
+                f64::from(0.2126 * q[0] + 0.7152 * q[1] + 0.0722 * q[2])
+            })
+            .sum::<f64>()
+            / 4.0
+    };
+    let reflected = at(55.0);
+    let through = |deg: f64| (at(deg) - reflected) / (at(40.0) - reflected);
+    for deg in [46.0, 48.3] {
+        let expected =
+            fresnel_transmittance_water_to_air(deg) / fresnel_transmittance_water_to_air(40.0);
+        let got = through(deg);
+        assert!(
+            (got - expected).abs() < 0.15,
+            "at {deg}° the surface lets through {got:.2} of what it does at 40°; Fresnel {expected:.2}"
         );
     }
 }
