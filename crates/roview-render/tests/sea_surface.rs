@@ -111,6 +111,24 @@ fn window_edge_radii(f: &roview_render::Frame, focal_px: f32, n: usize) -> Vec<f
         .collect()
 }
 
+/// Straight up from 3 m down in 35 m water under `preset`'s sea at
+/// t = 7 s, 513 px square over 120°: the frame and its focal length, px.
+fn looking_up(r: &Renderer, preset: SeaPreset) -> (roview_render::Frame, f32) {
+    let size = 513u32;
+    let fov_deg = 120.0f32;
+    let mut scene = RenderScene::open_water(35.0);
+    scene.swell = Ocean::new(preset).swell;
+    scene.time_s = 7.0;
+    scene.camera = Camera {
+        position: Vec3::new(0.0, -3.0, 0.0),
+        forward: Vec3::Y,
+        up: Vec3::NEG_Z,
+        fov_y_deg: fov_deg,
+    };
+    let focal_px = (size as f32 / 2.0) / (fov_deg / 2.0).to_radians().tan();
+    (r.render(&scene, size, size).unwrap(), focal_px)
+}
+
 /// Snell's window in a swell is not a perfect circle: the swell and its
 /// ripples tilt the surface a few degrees (the inspection preset's waves
 /// have slopes k·A of 0.017–0.021, the ripples about 0.02 rms), and a
@@ -124,20 +142,8 @@ fn window_edge_radii(f: &roview_render::Frame, focal_px: f32, n: usize) -> Vec<f
 #[test]
 fn snells_window_is_distorted_by_the_swell() {
     let r = Renderer::new_headless().expect("a graphics adapter");
-    let size = 513u32;
-    let fov_deg = 120.0f32;
-    let focal_px = (size as f32 / 2.0) / (fov_deg / 2.0).to_radians().tan();
     let edge = |preset: SeaPreset| {
-        let mut scene = RenderScene::open_water(35.0);
-        scene.swell = Ocean::new(preset).swell;
-        scene.time_s = 7.0;
-        scene.camera = Camera {
-            position: Vec3::new(0.0, -3.0, 0.0),
-            forward: Vec3::Y,
-            up: Vec3::NEG_Z,
-            fov_y_deg: fov_deg,
-        };
-        let f = r.render(&scene, size, size).unwrap();
+        let (f, focal_px) = looking_up(&r, preset);
         let radii = window_edge_radii(&f, focal_px, 72);
         assert!(
             radii.iter().all(|r| r.is_finite()),
@@ -201,19 +207,8 @@ fn fresnel_transmittance_water_to_air(theta_deg: f64) -> f64 {
 #[test]
 fn snells_windows_rim_fades_as_fresnel_has_it() {
     let r = Renderer::new_headless().expect("a graphics adapter");
-    let size = 513u32;
-    let fov_deg = 120.0f32;
-    let focal_px = (size as f32 / 2.0) / (fov_deg / 2.0).to_radians().tan();
-    let mut scene = RenderScene::open_water(35.0);
-    scene.swell = Ocean::new(SeaPreset::Still).swell;
-    scene.camera = Camera {
-        position: Vec3::new(0.0, -3.0, 0.0),
-        forward: Vec3::Y,
-        up: Vec3::NEG_Z,
-        fov_y_deg: fov_deg,
-    };
-    let f = r.render(&scene, size, size).unwrap();
-    let c = (size as f32 - 1.0) / 2.0;
+    let (f, focal_px) = looking_up(&r, SeaPreset::Still);
+    let c = (f.width as f32 - 1.0) / 2.0;
     // Mean luminance at `deg` from the vertical over four azimuths.
     let at = |deg: f64| {
         let radius = focal_px * (deg as f32).to_radians().tan();
