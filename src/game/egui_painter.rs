@@ -229,14 +229,8 @@ impl EguiPainter {
             label: Some("egui"),
             layout: &self.texture_layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
-                },
+                layout::bind_view(0, &view),
+                layout::bind_sampler(1, &sampler),
             ],
         });
         HudTexture { texture, group }

@@ -1,7 +1,9 @@
 //! A dive served live to the instructor: the mirror camera (the pilot's
 //! FPV, HUD-free) rendered offscreen at the stream's cadence in sim time,
-//! read back through the renderer's double-buffered capture and handed to
-//! the stream, with a telemetry snapshot per frame. Each dive has its own
+//! or, where the front end's window shows that camera, copied from the
+//! window's frame (`take_pictures_from`, `take_window_copy`), read back
+//! through the renderer's double-buffered capture and handed to the
+//! stream, with a telemetry snapshot per frame. Each dive has its own
 //! feed (its own scene, water and harbour, its clock from the dive's
 //! start); the stream itself outlives the dives and belongs to the front
 //! end. With `realtime` the dive waits for the wall clock to catch up with

@@ -10,7 +10,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
 
-use crate::layout::{sampler_entry, texture_2d, texture_entry};
+use crate::layout::{bind_sampler, bind_view, sampler_entry, texture_2d, texture_entry};
 use crate::passes::PostTo;
 use crate::renderer::{RenderError, Renderer};
 use crate::resources::Readback;
@@ -318,14 +318,8 @@ impl Resampler {
             label: Some("resample"),
             layout: &self.layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&source),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&renderer.linear_sampler),
-                },
+                bind_view(0, &source),
+                bind_sampler(1, &renderer.linear_sampler),
             ],
         });
         let view = target.create_view(&Default::default());

@@ -14,7 +14,7 @@
 
 use glam::Vec3;
 
-use crate::layout::{texture_entry, uniform_entry};
+use crate::layout::{bind_view, texture_entry, uniform_entry};
 use crate::resources::{GpuMesh, Vertex, uniform_buffer};
 
 /// Cells per side of the field (scene.wgsl's `FIELD_CELLS`).
@@ -206,10 +206,7 @@ impl DaylightField {
         let occluders_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("daylight occluders"),
             layout: &p.occluder_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&occluders),
-            }],
+            entries: &[bind_view(0, &occluders)],
         });
         let field = texture(
             "daylight field",

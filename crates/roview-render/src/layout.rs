@@ -1,6 +1,7 @@
 //! Shorthands for the wgpu descriptors every pass repeats: bind group
 //! layout entries for a uniform buffer, a sampled texture and a filtering
-//! sampler, and a plain 2D texture. For this crate's passes and for the
+//! sampler, bind group entries for a view and a sampler, and a plain 2D
+//! texture. For this crate's passes and for the
 //! front ends' own overlays (the game's HUD painter).
 
 /// A uniform buffer at `binding`, seen by `visibility`.
@@ -43,6 +44,22 @@ pub fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
         visibility: wgpu::ShaderStages::FRAGMENT,
         ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
         count: None,
+    }
+}
+
+/// A bind group's entry for a texture view at `binding`.
+pub fn bind_view(binding: u32, view: &wgpu::TextureView) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::TextureView(view),
+    }
+}
+
+/// A bind group's entry for a sampler at `binding`.
+pub fn bind_sampler(binding: u32, sampler: &wgpu::Sampler) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Sampler(sampler),
     }
 }
 

@@ -20,9 +20,13 @@
 //! three ways: a full linear
 //! readback for tools and tests (`Renderer::render`), the 8-bit display
 //! image at the quality's render scale (`render_display`, and the
-//! double-buffered asynchronous `Capture` for the mirror camera), and a
+//! double-buffered asynchronous `Capture` for the mirror camera, which can
+//! also take a `MirrorCopy` of a window's frame before its HUD instead of
+//! drawing the camera again), and a
 //! window (`WindowRenderer`: its swapchain on a GPU, or on a CPU adapter
-//! pixels handed to the binary's `FrameSink`, a shared-memory image).
+//! pixels handed to the binary's `FrameSink`, a shared-memory image). The
+//! daylight field is placed round a scene's `daylight_anchor` (the
+//! vehicle), so two cameras drawn in one frame share it.
 //! Before the passes, `culling` drops what the camera cannot see (meshes
 //! outside the frustum, the marine snow's cells out of view; from under
 //! the water, the triangles standing above the crests, which the opaque

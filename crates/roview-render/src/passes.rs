@@ -12,6 +12,7 @@ use crate::culling::{
     SNOW_CELLS_PER_AXIS, SnowBox, frustum_planes, sphere_in_frustum, visible_snow,
 };
 use crate::daylight::DaylightField;
+use crate::layout::{bind_sampler, bind_view};
 use crate::renderer::{
     AUTO_EXPOSURE_KEY, AUTO_EXPOSURE_MAX_FACTOR, AUTO_EXPOSURE_MIN_FACTOR, AUTO_EXPOSURE_TAU_S,
     CAMERA_APERTURE_M, CAMERA_FOCUS_M, Frame, LampsUniform, MAX_WAVES, POST_BLUR, POST_GRAIN,
@@ -711,8 +712,8 @@ impl Renderer {
                             binding: 0,
                             resource: self.bufs.lamps.as_entire_binding(),
                         },
-                        view_entry(1, &res.shadow_maps(size).array),
-                        sampler_entry(
+                        bind_view(1, &res.shadow_maps(size).array),
+                        bind_sampler(
                             2,
                             if pcf == 0 {
                                 &self.hard_shadow_sampler
@@ -720,14 +721,14 @@ impl Renderer {
                                 &self.shadow_sampler
                             },
                         ),
-                        view_entry(
+                        bind_view(
                             3,
                             res.daylight
                                 .as_ref()
                                 .expect("the daylight field is made first")
                                 .view(),
                         ),
-                        sampler_entry(4, &self.daylight.sampler),
+                        bind_sampler(4, &self.daylight.sampler),
                     ],
                 })
             },
@@ -737,8 +738,8 @@ impl Renderer {
                 label: Some("water volume"),
                 layout: &self.water_in_layout,
                 entries: &[
-                    view_entry(1, &res.targets(key).water_view),
-                    sampler_entry(2, &self.linear_sampler),
+                    bind_view(1, &res.targets(key).water_view),
+                    bind_sampler(2, &self.linear_sampler),
                 ],
             })
         });
@@ -753,13 +754,13 @@ impl Renderer {
                     label: Some("post"),
                     layout: &self.post_layout,
                     entries: &[
-                        view_entry(0, &targets.radiance_view),
+                        bind_view(0, &targets.radiance_view),
                         wgpu::BindGroupEntry {
                             binding: 1,
                             resource: self.bufs.post.as_entire_binding(),
                         },
-                        sampler_entry(2, &self.linear_sampler),
-                        view_entry(4, factor),
+                        bind_sampler(2, &self.linear_sampler),
+                        bind_view(4, factor),
                     ],
                 })
             });
@@ -979,20 +980,6 @@ fn fullscreen(
         pass.set_bind_group(i as u32, *g, &[]);
     }
     pass.draw(0..3, 0..1);
-}
-
-fn view_entry(binding: u32, view: &wgpu::TextureView) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: wgpu::BindingResource::TextureView(view),
-    }
-}
-
-fn sampler_entry(binding: u32, sampler: &wgpu::Sampler) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: wgpu::BindingResource::Sampler(sampler),
-    }
 }
 
 /// Draws `meshes`; `low_only`: only their triangles reaching down to

@@ -7,8 +7,11 @@
 //! driver's own swapchain may copy every frame through the display
 //! connection (lavapipe on an X server without DRI3 pushes each frame
 //! down the socket, 15–20 ms at 1280×720), where a frame read back and
-//! put through shared memory costs a few. Takes any `wgpu::SurfaceTarget`
-//! (the binary gives it a winit window); this crate knows no windowing.
+//! put through shared memory costs a few. Either way `present_mirrored`
+//! can hand a `Capture` a copy of the frame between the scene and the
+//! overlay (the stream's picture where the window shows its camera:
+//! `frame_serves_copy`). Takes any `wgpu::SurfaceTarget` (the binary gives
+//! it a winit window); this crate knows no windowing.
 
 use crate::capture::Capture;
 use crate::passes::DisplayFrame;
