@@ -404,10 +404,17 @@ fn fs_water(@builtin(position) frag: vec4<f32>) -> WaterOut {
     let growth = pow(max(frame.light.w, WATER_NEAR_M * 1.01) / WATER_NEAR_M, 1.0 / f32(WATER_SLICES - 1u));
     var t1 = WATER_NEAR_M;
     let steps = 4u * (WATER_HALF + 1u);
+    // Where the ray leaves the water (a camera under it looking up): the
+    // march's points beyond it are in the air, which scatters no veil;
+    // they take the daylight of the last water the ray crossed. Taken as
+    // open sky instead, a point flipped from an overhang's shade to full
+    // daylight as it crossed the sea level, in stair-stepped bands one
+    // water texel high that crawled as the camera turned.
+    let t_out = select(1e9, (frame.attenuation.w - frame.camera.y) / max(dir.y, 1e-4) - 0.05, dir.y > 0.0 && frame.camera.y < frame.attenuation.w);
     for (var step = 0u; step < steps; step = step + 1u) {
         let t = 0.5 * (t0 + t1);
         let dt = t1 - t0;
-        let p = frame.camera.xyz + dir * t;
+        let p = frame.camera.xyz + dir * min(t, t_out);
         if (WATER_BEAMS) {
             beam += in_scatter(p, view_dir) * exp(-frame.attenuation.rgb * t) * dt;
         }

@@ -236,3 +236,79 @@ fn snells_windows_rim_fades_as_fresnel_has_it() {
         );
     }
 }
+
+/// Under an overhang (a deck or a quay standing just clear of the water)
+/// the water's veil is shaded, and the shade must vary smoothly with the
+/// direction looked in: tilting the camera by a tenth of a degree moves
+/// the picture of the surface seen from below by a fraction of a pixel
+/// and changes no pixel by more than a few percent. The water volume
+/// took the daylight of its march's points beyond the surface, in the
+/// air, as open sky (1) and just under it as the overhang's shade (0), so
+/// each range slice flipped from one to the other where its point
+/// crossed the sea level: stair-stepped bands one water texel high that
+/// crawled as the camera turned.
+#[test]
+fn the_veil_under_an_overhang_has_no_bands() {
+    // A deck 0.1–1 m above the sea over z > 1 m, on a wall that stands
+    // in the water at its far edge (structure shades the daylight where
+    // it reaches under the sea).
+    let overhang = || {
+        let mut deck = (*roview_render::box_render_mesh(
+            Vec3::new(0.0, 0.55, 16.0),
+            Vec3::new(30.0, 0.45, 15.0),
+            roview_render::Material::Concrete,
+        ))
+        .clone();
+        let wall = roview_render::box_render_mesh(
+            Vec3::new(0.0, -2.0, 30.5),
+            Vec3::new(30.0, 2.5, 0.5),
+            roview_render::Material::Concrete,
+        );
+        let base = deck.positions.len() as u32;
+        deck.positions.extend(&wall.positions);
+        deck.normals.extend(&wall.normals);
+        deck.niche.extend(&wall.niche);
+        deck.triangles
+            .extend(wall.triangles.iter().map(|t| t.map(|i| i + base)));
+        std::sync::Arc::new(deck)
+    };
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (256u32, 144u32);
+    let frame_at = |pitch_deg: f32, deck: bool| {
+        let mut scene = RenderScene::open_water(15.0);
+        scene.snow = false;
+        if deck {
+            scene.meshes = vec![overhang()];
+        }
+        let p = pitch_deg.to_radians();
+        scene.camera = Camera {
+            position: Vec3::new(0.0, -2.3, -1.0),
+            forward: Vec3::new(0.0, p.sin(), p.cos()),
+            up: Vec3::Y,
+            fov_y_deg: 60.0,
+        };
+        r.render(&scene, w, h).expect("a frame")
+    };
+    let lum = |p: &[f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    // The surface seen from below, 8–16 m off under the deck: the frame's
+    // upper third.
+    let rows = (h / 3) as usize * w as usize;
+    let mean = |f: &roview_render::Frame| {
+        f.radiance[..rows].iter().map(lum).sum::<f32>() / rows as f32
+    };
+    let (a, b) = (frame_at(6.0, true), frame_at(6.1, true));
+    let open = mean(&frame_at(6.0, false));
+    // Not vacuous: the deck shades the water under it.
+    assert!(
+        mean(&a) < 0.95 * open,
+        "the deck shades the veil: {} vs {open} in the open",
+        mean(&a)
+    );
+    let worst = a.radiance[..rows]
+        .iter()
+        .zip(&b.radiance[..rows])
+        .map(|(p, q)| (lum(p) - lum(q)).abs() / lum(p).max(1e-6))
+        .fold(0.0f32, f32::max);
+    // 0.5% smooth; 10% with the bands.
+    assert!(worst < 0.02, "a 0.1° tilt changed a pixel by {:.1}%", 100.0 * worst);
+}
