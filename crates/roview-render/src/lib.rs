@@ -46,6 +46,7 @@ mod passes;
 pub mod renderer;
 mod resources;
 pub mod scene;
+mod surface_grid;
 pub mod vehicle_scene;
 pub mod water_colour;
 mod window;

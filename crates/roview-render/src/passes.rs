@@ -1,9 +1,10 @@
 //! The frame's passes in their fixed order, and the public ways to run
-//! them: shadow maps → depth prepass → scene (meshes, sea surface, open
-//! water backdrop, marine snow) → beams at half resolution → beam
-//! composite → post. Every path (the full readback tools and tests use,
-//! the display readback of the product, the window, the mirror camera)
-//! encodes the same graph.
+//! them: the daylight field (baked only when what shades it moved) →
+//! shadow maps → the water volume → depth prepass → scene (meshes family
+//! by family, the open water backdrop, the sea surface, marine snow) →
+//! post. Every path (the full readback tools and tests use, the display
+//! readback of the product, the window, the mirror camera) encodes the
+//! same graph (`Renderer::encode`).
 
 use glam::Vec3;
 use roview_ocean::WaterOptics;
@@ -15,16 +16,16 @@ use crate::daylight::DaylightField;
 use crate::layout::{bind_sampler, bind_view};
 use crate::renderer::{
     AUTO_EXPOSURE_KEY, AUTO_EXPOSURE_MAX_FACTOR, AUTO_EXPOSURE_MIN_FACTOR, AUTO_EXPOSURE_TAU_S,
-    CAMERA_APERTURE_M, CAMERA_FOCUS_M, Frame, LampsUniform, MAX_WAVES, POST_BLUR, POST_GRAIN,
-    POST_VIGNETTE, PostUniform, RIPPLE_SLOPE, RenderError, Renderer, SNOW_BOX_HALF_M,
-    SNOW_SPECK_RADIUS_M, SNOW_SPECKS_CLEAR, SURFACE_HALF_EXTENT_M, SURFACE_SPACING_M, SnowUniform,
-    WINDOW_BOXES, WavesUniform, draw_range_m,
+    CAMERA_APERTURE_M, CAMERA_FOCUS_M, Frame, FrameUniform, LampsUniform, POST_BLUR, POST_GRAIN,
+    POST_VIGNETTE, PostUniform, RenderError, Renderer, SNOW_BOX_HALF_M, SNOW_SPECK_RADIUS_M,
+    SNOW_SPECKS_CLEAR, SnowUniform, WavesUniform, draw_range_m,
 };
 use crate::resources::{
     BEAM_DIVISOR, BindKey, CUT_ABOVE_WATER_Y_M, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark,
-    PipelineKey, Readback, Resources, TargetKey, WaterKey, texture_2d, upload,
+    PipelineKey, Readback, Resources, TargetKey, Targets, WaterKey, texture_2d, upload,
 };
-use crate::scene::{Material, MaterialFamily, Quality, QualityPreset, RenderScene, View};
+use crate::scene::{MaterialFamily, Quality, QualityPreset, RenderScene, View};
+use crate::surface_grid::{SurfaceGrid, draw_surface, surface_grid, waves_uniform};
 use crate::water_colour::WaterColour;
 
 /// A frame as the product shows it: 8-bit sRGB RGBA after post, at the
@@ -409,9 +410,102 @@ impl Renderer {
         post: PostTo<'_>,
         linear_readback: bool,
     ) -> usize {
+        self.ensure_frame_resources(res, scene, key);
+        self.mark(encoder, Mark::Start);
+        // The daylight field, baked again only when what shades it moved.
+        let field_at = DaylightField::placement(field_anchor(scene));
+        let field = res.update_daylight(
+            &self.daylight,
+            (&self.queue, encoder),
+            &scene.meshes,
+            field_at,
+            scene.sea_level_y,
+        );
+        let field = res.field_override.unwrap_or(field);
+        let post_format = match post {
+            PostTo::Nowhere => None,
+            PostTo::Offscreen => Some(DISPLAY_FORMAT),
+            PostTo::View(_, format) => Some(format),
+        };
+        let v = FrameVariants::of(scene, key, (post_format, linear_readback), field);
+        let pipelines = self.frame_pipelines(res, scene, v);
+        self.ensure_binds(res, scene, key, v.auto_exposure);
+        let res = &*res;
+        let mut uniform = Self::uniform(scene, key.0, key.1);
+        uniform.field = field_at;
+        self.queue
+            .write_buffer(&self.bufs.frame, 0, bytemuck::bytes_of(&uniform));
+        let drawn = Drawn::of(scene, res, &uniform);
+        let waves = waves_uniform(scene, &drawn.in_range);
+        self.queue
+            .write_buffer(&self.bufs.waves, 0, bytemuck::bytes_of(&waves));
+        let snow = snow_uniform(scene);
+        self.queue
+            .write_buffer(&self.bufs.snow, 0, bytemuck::bytes_of(&snow));
+
+        let lamps_bind = self.shadow_passes(encoder, scene, &drawn.in_range, v, res);
+        self.mark(encoder, Mark::Shadows);
+        let targets = res.targets(key);
+        if let Some(water) = &pipelines.water {
+            self.water_volume_passes(encoder, targets, water, lamps_bind);
+        }
+        self.mark(encoder, Mark::Beams);
+        {
+            let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
+            pass.set_pipeline(&self.prepass_pipeline);
+            pass.set_bind_group(0, &self.bufs.frame_bind, &[]);
+            draw_meshes(&mut pass, &drawn.in_view, drawn.low_only);
+        }
+        self.mark(encoder, Mark::Prepass);
+        let binds = [
+            &self.bufs.frame_bind,
+            lamps_bind,
+            res.bind(BindKey::WaterIn(key)),
+        ];
+        let frame = SceneDraw {
+            scene,
+            targets,
+            pipelines: &pipelines,
+            drawn: &drawn,
+            uniform: &uniform,
+            waves: &waves,
+            snow: &snow,
+        };
+        self.scene_pass(encoder, frame, binds, key.1);
+        self.mark(encoder, Mark::Scene);
+        let post_view = match post {
+            PostTo::Nowhere => None,
+            PostTo::Offscreen => Some(&targets.display_view),
+            PostTo::View(view, _) => Some(view),
+        };
+        if let (Some(view), Some(pipeline)) = (post_view, &pipelines.post) {
+            let out = PostOutput {
+                view,
+                pipeline,
+                size: (key.2, key.3),
+            };
+            self.post_pass(encoder, scene, (res, key), out, v.auto_exposure);
+        }
+        if let Some(t) = &self.timestamps {
+            t.mark(encoder, Mark::End);
+            t.resolve(encoder);
+        }
+        drawn.in_view.len()
+    }
+
+    /// A timestamp at `m`, where the adapter takes them.
+    fn mark(&self, encoder: &mut wgpu::CommandEncoder, m: Mark) {
+        if let Some(t) = &self.timestamps {
+            t.mark(encoder, m);
+        }
+    }
+
+    /// Makes what a frame of `scene` at `key` draws into and with, where
+    /// it is not made yet: the meshes' buffers, the targets, the shadow
+    /// maps, the auto exposure's meter, the daylight field and the sea
+    /// surface's grid.
+    fn ensure_frame_resources(&self, res: &mut Resources, scene: &RenderScene, key: TargetKey) {
         let device = &self.device;
-        let queue = &self.queue;
-        let bufs = &self.bufs;
         res.sync_meshes(device, &scene.meshes);
         res.ensure_targets(device, key);
         let (_, map_size, _) = scene.quality.settings();
@@ -439,98 +533,86 @@ impl Renderer {
                 patches,
             ));
         }
-        let mark = |encoder: &mut wgpu::CommandEncoder, m: Mark| {
-            if let Some(t) = &self.timestamps {
-                t.mark(encoder, m);
-            }
-        };
-        mark(encoder, Mark::Start);
-        // The daylight field, baked again only when what shades it moved.
-        let field_at = DaylightField::placement(field_anchor(scene));
-        let field = res.update_daylight(
-            &self.daylight,
-            (queue, encoder),
-            &scene.meshes,
-            field_at,
-            scene.sea_level_y,
-        );
-        let field = res.field_override.unwrap_or(field);
-        let post_format = match post {
-            PostTo::Nowhere => None,
-            PostTo::Offscreen => Some(DISPLAY_FORMAT),
-            PostTo::View(_, format) => Some(format),
-        };
-        let v = FrameVariants::of(scene, key, (post_format, linear_readback), field);
-        let underwater = scene.camera.position.y < scene.sea_level_y;
-        let families = [
-            MaterialFamily::Plain,
-            MaterialFamily::Hull,
-            MaterialFamily::Fitting,
-            MaterialFamily::Seabed,
-            MaterialFamily::Concrete,
-        ];
-        let scene_pipelines = families.map(|f| self.pipeline(res, v.scene(f)));
-        let post_pipeline = v.post.map(|k| self.pipeline(res, k));
+    }
+
+    /// The pipeline variants `v` names, made on first use.
+    fn frame_pipelines(
+        &self,
+        res: &mut Resources,
+        scene: &RenderScene,
+        v: FrameVariants,
+    ) -> FramePipelines {
         // Shadow shafts in the water where the preset filters its shadows
         // widest (high); see scene.wgsl, beams().
         let shafts = scene.shadows && scene.quality.settings().2 >= 2;
-        let water_pipelines = v
-            .water_pass(shafts)
-            .map(|key| [0, 1].map(|half| self.pipeline(res, PipelineKey::Water { key, half })));
-        let backdrop_pipeline = self.pipeline(res, PipelineKey::Backdrop { water: v.water() });
-        let surface_pipeline = self.pipeline(res, PipelineKey::Surface { water: v.water() });
-        self.ensure_binds(res, scene, key, v.auto_exposure);
-        let res = &*res;
-        let targets = res.targets(key);
-        let (width, height) = (key.0, key.1);
-        let mut uniform = Self::uniform(scene, width, height);
-        uniform.field = field_at;
-        queue.write_buffer(&bufs.frame, 0, bytemuck::bytes_of(&uniform));
-        let bind = &bufs.frame_bind;
-        let range_limit = if underwater {
-            draw_range_m(&scene.water)
-        } else {
-            f32::INFINITY
-        };
-        // Range-limited drawing: what lies wholly beyond the water's draw
-        // range cannot show, so murkier water draws less.
-        let meshes: Vec<&GpuMesh> = scene
-            .meshes
-            .iter()
-            .filter_map(|m| res.mesh(m))
-            .filter(|m| within_range(m, scene.camera.position, range_limit))
-            .collect();
-        // The camera's passes skip what lies outside its frustum (the
-        // shadows and the daylight field keep the rest: they look from the
-        // lamps and the sky).
-        let planes = frustum_planes(glam::Mat4::from_cols_array_2d(&uniform.view_proj));
-        // From under the water, what stands out of it above the crests is
-        // hidden (`CUT_ABOVE_WATER_Y_M`): whole meshes, and the triangles
-        // of the rest above the cut.
-        let hidden_above = hidden_above_y(scene).filter(|_| !res.draw_hidden);
-        let low_only = hidden_above.is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M);
-        let in_view: Vec<&GpuMesh> = meshes
-            .iter()
-            .copied()
-            .filter(|m| sphere_in_frustum(&planes, m.centre, m.radius))
-            .filter(|m| hidden_above.is_none_or(|y| m.min.y <= y))
-            .collect();
+        FramePipelines {
+            scene: SCENE_FAMILIES.map(|f| self.pipeline(res, v.scene(f))),
+            post: v.post.map(|k| self.pipeline(res, k)),
+            water: v
+                .water_pass(shafts)
+                .map(|key| [0, 1].map(|half| self.pipeline(res, PipelineKey::Water { key, half }))),
+            backdrop: self.pipeline(res, PipelineKey::Backdrop { water: v.water() }),
+            surface: self.pipeline(res, PipelineKey::Surface { water: v.water() }),
+        }
+    }
 
-        let waves = waves_uniform(scene, &meshes);
-        queue.write_buffer(&bufs.waves, 0, bytemuck::bytes_of(&waves));
-        let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
-            / (WaterOptics::RANGE_M.1 - WaterOptics::RANGE_M.0))
-            .clamp(0.0, 1.0) as f32;
-        // Marine snow: denser as the water turns murky.
-        let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
-        let per_cell = specks.div_ceil(SNOW_CELLS_PER_AXIS.pow(3));
-        let drift = scene.current_mps * scene.time_s as f32;
-        let snow = SnowUniform {
-            drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
-            size: [SNOW_SPECK_RADIUS_M, per_cell as f32, 0.0, 0.0],
-        };
-        queue.write_buffer(&bufs.snow, 0, bytemuck::bytes_of(&snow));
+    /// The water volume, four range slices a pass (what a render pass may
+    /// hold of 8-bit targets).
+    fn water_volume_passes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        pipelines: &[wgpu::RenderPipeline; 2],
+        lamps_bind: &wgpu::BindGroup,
+    ) {
+        for (half, pipeline) in pipelines.iter().enumerate() {
+            let slice = |k: u32| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view: &targets.water_view,
+                    depth_slice: Some(4 * half as u32 + k),
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("water volume"),
+                color_attachments: &[slice(0), slice(1), slice(2), slice(3)],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.bufs.frame_bind, &[]);
+            pass.set_bind_group(1, lamps_bind, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
 
+    /// The scene pass over the prepass's depth: the meshes family by
+    /// family, the open water behind them, the sea surface and the snow.
+    /// `binds`: the frame, the lamps and the water volume.
+    fn scene_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: SceneDraw<'_>,
+        binds: [&wgpu::BindGroup; 3],
+        height_px: u32,
+    ) {
+        let SceneDraw {
+            scene,
+            targets,
+            pipelines,
+            drawn,
+            uniform,
+            waves,
+            snow,
+        } = frame;
+        let underwater = scene.camera.position.y < scene.sea_level_y;
+        // Cleared to the veil, under water, where nothing is drawn.
         let background = if scene.view == View::Final && underwater {
             wgpu::Color {
                 r: uniform.veil[0] as f64,
@@ -541,148 +623,71 @@ impl Renderer {
         } else {
             wgpu::Color::BLACK
         };
-        let lamps_bind = self.shadow_passes(encoder, scene, &meshes, v, res);
-        mark(encoder, Mark::Shadows);
-        if let Some(pipelines) = &water_pipelines {
-            for (half, pipeline) in pipelines.iter().enumerate() {
-                let slice = |k: u32| {
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &targets.water_view,
-                        depth_slice: Some(4 * half as u32 + k),
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })
-                };
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("water volume"),
-                    color_attachments: &[slice(0), slice(1), slice(2), slice(3)],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, bind, &[]);
-                pass.set_bind_group(1, lamps_bind, &[]);
-                pass.draw(0..3, 0..1);
-            }
-        }
-        mark(encoder, Mark::Beams);
-        let water_bind = res.bind(BindKey::WaterIn(key));
-        {
-            let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
-            pass.set_pipeline(&self.prepass_pipeline);
-            pass.set_bind_group(0, bind, &[]);
-            draw_meshes(&mut pass, &in_view, low_only);
-        }
-        mark(encoder, Mark::Prepass);
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[
-                    Some(color_attachment(
-                        &targets.radiance_view,
-                        wgpu::LoadOp::Clear(background),
-                    )),
-                    Some(color_attachment(
-                        &targets.range_view,
-                        wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    )),
-                ],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[
+                Some(color_attachment(
+                    &targets.radiance_view,
+                    wgpu::LoadOp::Clear(background),
+                )),
+                Some(color_attachment(
+                    &targets.range_view,
+                    wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                )),
+            ],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Discard,
                 }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, bind, &[]);
-            pass.set_bind_group(1, lamps_bind, &[]);
-            pass.set_bind_group(2, water_bind, &[]);
-            for (family, pipeline) in families.iter().zip(&scene_pipelines) {
-                let of_family: Vec<&GpuMesh> = in_view
-                    .iter()
-                    .copied()
-                    .filter(|m| m.material.family() == *family)
-                    .collect();
-                if of_family.is_empty() {
-                    continue;
-                }
-                pass.set_pipeline(pipeline);
-                draw_meshes(&mut pass, &of_family, low_only);
-            }
-            // The backdrop before the surface: seen from above, the sea
-            // surface blends over the water behind it.
-            pass.set_pipeline(&backdrop_pipeline);
-            pass.draw(0..3, 0..1);
-            if scene.surface
-                && let Some((vb, ib, patches)) = &res.grid
-            {
-                pass.set_pipeline(&surface_pipeline);
-                pass.set_bind_group(0, &bufs.surface_bind, &[]);
-                pass.set_vertex_buffer(0, vb.slice(..));
-                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
-                // How far the swell can move a grid point (Gerstner: A
-                // vertically, Q·A sideways), and half a metre to spare.
-                let swell_m = scene
-                    .swell
-                    .waves
-                    .iter()
-                    .take(MAX_WAVES)
-                    .map(|w| (w.amplitude_m * (1.0 + w.steepness.abs())) as f32)
-                    .sum::<f32>()
-                    + 0.5;
-                let origin = (
-                    glam::Vec2::new(waves.info[2], waves.info[3]),
-                    scene.sea_level_y,
-                );
-                let view_proj = glam::Mat4::from_cols_array_2d(&uniform.view_proj);
-                for run in visible_surface(patches, view_proj, origin, swell_m) {
-                    pass.draw_indexed(run, 0, 0..1);
-                }
-            }
-            if scene.snow && scene.view == View::Final && underwater {
-                pass.set_pipeline(&self.snow_pipeline);
-                pass.set_bind_group(0, &bufs.snow_bind, &[]);
-                let view_proj = glam::Mat4::from_cols_array_2d(&uniform.view_proj);
-                let field = SnowBox {
-                    camera_m: scene.camera.position,
-                    drift_m: drift,
-                    half_m: SNOW_BOX_HALF_M,
-                    reach_m: snow_reach_m(view_proj, height),
-                };
-                for run in visible_snow(view_proj, field, per_cell) {
-                    pass.draw(0..3, run);
-                }
-            }
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        for (i, b) in binds.iter().enumerate() {
+            pass.set_bind_group(i as u32, *b, &[]);
         }
-        mark(encoder, Mark::Scene);
-        let post_view = match post {
-            PostTo::Nowhere => None,
-            PostTo::Offscreen => Some(&targets.display_view),
-            PostTo::View(view, _) => Some(view),
-        };
-        if let (Some(view), Some(pipeline)) = (post_view, &post_pipeline) {
-            let out = PostOutput {
-                view,
-                pipeline,
-                size: (key.2, key.3),
+        for (family, pipeline) in SCENE_FAMILIES.iter().zip(&pipelines.scene) {
+            let of_family: Vec<&GpuMesh> = drawn
+                .in_view
+                .iter()
+                .copied()
+                .filter(|m| m.material.family() == *family)
+                .collect();
+            if of_family.is_empty() {
+                continue;
+            }
+            pass.set_pipeline(pipeline);
+            draw_meshes(&mut pass, &of_family, drawn.low_only);
+        }
+        // The backdrop before the surface: seen from above, the sea
+        // surface blends over the water behind it.
+        pass.set_pipeline(&pipelines.backdrop);
+        pass.draw(0..3, 0..1);
+        let view_proj = glam::Mat4::from_cols_array_2d(&uniform.view_proj);
+        if scene.surface
+            && let Some(grid) = &drawn.grid
+        {
+            pass.set_pipeline(&pipelines.surface);
+            pass.set_bind_group(0, &self.bufs.surface_bind, &[]);
+            draw_surface(&mut pass, grid, scene, waves, view_proj);
+        }
+        if scene.snow && scene.view == View::Final && underwater {
+            pass.set_pipeline(&self.snow_pipeline);
+            pass.set_bind_group(0, &self.bufs.snow_bind, &[]);
+            let field = SnowBox {
+                camera_m: scene.camera.position,
+                drift_m: Vec3::new(snow.drift[0], snow.drift[1], snow.drift[2]),
+                half_m: SNOW_BOX_HALF_M,
+                reach_m: snow_reach_m(view_proj, height_px),
             };
-            self.post_pass(encoder, scene, (res, key), out, v.auto_exposure);
+            for run in visible_snow(view_proj, field, snow.size[1] as u32) {
+                pass.draw(0..3, run);
+            }
         }
-        if let Some(t) = &self.timestamps {
-            t.mark(encoder, Mark::End);
-            t.resolve(encoder);
-        }
-        in_view.len()
     }
 
     /// Makes the bind groups this frame uses that are not made yet: they
@@ -1015,162 +1020,103 @@ fn color_attachment<'a>(
     }
 }
 
-/// The swell's components for the GPU, phases reduced to φ − ω t mod 2π
-/// in f64 so long runs keep their precision in f32, and the surface grid's
-/// origin snapped to its spacing round the camera (so the grid does not
-/// swim as the camera moves); the ripples; and the boxes of structure
-/// standing above the water nearest the camera, for Snell's window.
-fn waves_uniform(scene: &RenderScene, meshes: &[&GpuMesh]) -> WavesUniform {
-    let snap = |v: f32| (v / SURFACE_SPACING_M).round() * SURFACE_SPACING_M;
-    let mut u = WavesUniform {
-        info: [
-            0.0,
-            scene.sea_level_y,
-            snap(scene.camera.position.x),
-            snap(scene.camera.position.z),
-        ],
-        shape: [[0.0; 4]; MAX_WAVES],
-        direction: [[0.0; 4]; MAX_WAVES],
-        ripple: [
-            if scene.swell.waves.is_empty() {
-                0.0
-            } else {
-                RIPPLE_SLOPE
-            },
-            0.0,
-            0.0,
-            0.0,
-        ],
-        // Empty: min above max.
-        box_min: [[1.0, 1.0, 1.0, 0.0]; WINDOW_BOXES],
-        box_max: [[-1.0, -1.0, -1.0, 0.0]; WINDOW_BOXES],
-    };
-    let waves = &scene.swell.waves;
-    u.info[0] = waves.len().min(MAX_WAVES) as f32;
-    for (i, w) in waves.iter().take(MAX_WAVES).enumerate() {
-        let phase =
-            (w.phase_rad - w.angular_frequency() * scene.time_s).rem_euclid(std::f64::consts::TAU);
-        u.shape[i] = [
-            w.amplitude_m as f32,
-            w.wavenumber() as f32,
-            w.steepness as f32,
-            phase as f32,
-        ];
-        let d = glam::DVec2::from(w.direction_xz).normalize_or_zero();
-        u.direction[i] = [d.x as f32, d.y as f32, 0.0, 0.0];
-    }
-    let sea = scene.sea_level_y;
-    let eye = scene.camera.position;
-    let mut standing: Vec<(f32, Vec3, Vec3, f32)> = meshes
-        .iter()
-        .filter(|m| m.material.shades_daylight() && m.max.y > sea && m.min.y < sea + 1.0)
-        .map(|m| {
-            let lo = Vec3::new(m.min.x, sea, m.min.z);
-            let near = eye.clamp(lo, m.max);
-            let albedo = match m.material {
-                Material::Concrete => 0.4,
-                Material::WhitePaint => 0.75,
-                _ => 0.05,
-            };
-            (near.distance(eye), lo, m.max, albedo)
-        })
-        .collect();
-    standing.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (i, (_, lo, hi, albedo)) in standing.into_iter().take(WINDOW_BOXES).enumerate() {
-        u.box_min[i] = [lo.x, lo.y, lo.z, albedo];
-        u.box_max[i] = [hi.x, hi.y, hi.z, 0.0];
-    }
-    u
+/// The mesh families in the order the scene pass draws them, each with
+/// its own pipeline.
+const SCENE_FAMILIES: [MaterialFamily; 5] = [
+    MaterialFamily::Plain,
+    MaterialFamily::Hull,
+    MaterialFamily::Fitting,
+    MaterialFamily::Seabed,
+    MaterialFamily::Concrete,
+];
+
+/// The pipelines one frame draws with (made, or found, before its passes).
+struct FramePipelines {
+    /// Per `SCENE_FAMILIES`.
+    scene: [wgpu::RenderPipeline; 5],
+    post: Option<wgpu::RenderPipeline>,
+    /// Each half of the water volume's slices, where the frame has one.
+    water: Option<[wgpu::RenderPipeline; 2]>,
+    backdrop: wgpu::RenderPipeline,
+    surface: wgpu::RenderPipeline,
 }
 
-/// Cells per side of one culling patch of the surface grid.
-const SURFACE_PATCH_CELLS: u32 = 10;
-
-/// One square patch of the surface grid: its run of indices and its rest
-/// footprint's bounding circle (relative to the grid's origin).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct GridPatch {
-    pub first: u32,
-    pub count: u32,
-    pub centre: glam::Vec2,
-    pub radius: f32,
+/// What of the scene's meshes one frame draws.
+struct Drawn<'r> {
+    /// Those within the water's draw range: the shadows and Snell's
+    /// window's boxes look among these (from the lamps and the sky).
+    in_range: Vec<&'r GpuMesh>,
+    /// Those of them in the camera's frustum, less what stands out of
+    /// the water unseen from under it.
+    in_view: Vec<&'r GpuMesh>,
+    /// Only the triangles reaching down to `CUT_ABOVE_WATER_Y_M`.
+    low_only: bool,
+    /// The sea surface's grid.
+    grid: Option<&'r SurfaceGrid>,
 }
 
-/// Rest positions of the surface grid relative to its origin (which the
-/// waves uniform carries): 0.5 m apart under the camera, where the
-/// triangles stay within a millimetre of the analytic surface, widening
-/// quadratically to 2 m at the 40 m edge, where the water hides the
-/// difference. Half the vertices of a uniform grid. The indices run patch
-/// by patch (`SURFACE_PATCH_CELLS` square), so a frame draws only the
-/// patches in view: most of the grid lies behind the camera or past the
-/// far plane, and the vertex work and triangle setup of the sea surface
-/// were most of its cost on llvmpipe.
-fn surface_grid() -> (Vec<[f32; 2]>, Vec<u32>, Vec<GridPatch>) {
-    let n = (SURFACE_HALF_EXTENT_M / SURFACE_SPACING_M / 2.0) as i32;
-    let k = n as f32;
-    let at = |i: i32| {
-        let u = i as f32;
-        SURFACE_SPACING_M * u * (1.0 + (u / k).powi(2))
-    };
-    let side = (2 * n + 1) as u32;
-    let mut vertices = Vec::with_capacity((side * side) as usize);
-    for j in -n..=n {
-        for i in -n..=n {
-            vertices.push([at(i), at(j)]);
+impl<'r> Drawn<'r> {
+    fn of(scene: &RenderScene, res: &'r Resources, uniform: &FrameUniform) -> Self {
+        let underwater = scene.camera.position.y < scene.sea_level_y;
+        let range_limit = if underwater {
+            draw_range_m(&scene.water)
+        } else {
+            f32::INFINITY
+        };
+        // Range-limited drawing: what lies wholly beyond the water's draw
+        // range cannot show, so murkier water draws less.
+        let in_range: Vec<&GpuMesh> = scene
+            .meshes
+            .iter()
+            .filter_map(|m| res.mesh(m))
+            .filter(|m| within_range(m, scene.camera.position, range_limit))
+            .collect();
+        // The camera's passes skip what lies outside its frustum.
+        let planes = frustum_planes(glam::Mat4::from_cols_array_2d(&uniform.view_proj));
+        // From under the water, what stands out of it above the crests is
+        // hidden (`CUT_ABOVE_WATER_Y_M`): whole meshes, and the triangles
+        // of the rest above the cut.
+        let hidden_above = hidden_above_y(scene).filter(|_| !res.draw_hidden);
+        let in_view = in_range
+            .iter()
+            .copied()
+            .filter(|m| sphere_in_frustum(&planes, m.centre, m.radius))
+            .filter(|m| hidden_above.is_none_or(|y| m.min.y <= y))
+            .collect();
+        Self {
+            in_range,
+            in_view,
+            low_only: hidden_above.is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M),
+            grid: res.grid.as_ref(),
         }
     }
-    let cells = side - 1;
-    let mut indices = Vec::with_capacity((cells * cells * 6) as usize);
-    let mut patches = Vec::new();
-    for pj in (0..cells).step_by(SURFACE_PATCH_CELLS as usize) {
-        for pi in (0..cells).step_by(SURFACE_PATCH_CELLS as usize) {
-            let first = indices.len() as u32;
-            let (i1, j1) = (
-                (pi + SURFACE_PATCH_CELLS).min(cells),
-                (pj + SURFACE_PATCH_CELLS).min(cells),
-            );
-            for j in pj..j1 {
-                for i in pi..i1 {
-                    let a = j * side + i;
-                    indices.extend_from_slice(&[a, a + side, a + 1, a + 1, a + side, a + side + 1]);
-                }
-            }
-            let lo = glam::Vec2::from(vertices[(pj * side + pi) as usize]);
-            let hi = glam::Vec2::from(vertices[(j1 * side + i1) as usize]);
-            patches.push(GridPatch {
-                first,
-                count: indices.len() as u32 - first,
-                centre: 0.5 * (lo + hi),
-                radius: 0.5 * lo.distance(hi),
-            });
-        }
-    }
-    (vertices, indices, patches)
 }
 
-/// The index runs of the surface patches that can show from `view_proj`
-/// (depth 0..1), with the grid's origin at `origin_xz` and the swell able
-/// to move a point by up to `swell_m`; neighbouring runs merged.
-fn visible_surface(
-    patches: &[GridPatch],
-    view_proj: glam::Mat4,
-    (origin_xz, sea_level_y): (glam::Vec2, f32),
-    swell_m: f32,
-) -> Vec<std::ops::Range<u32>> {
-    let planes = frustum_planes(view_proj);
-    let mut runs: Vec<std::ops::Range<u32>> = Vec::new();
-    for p in patches {
-        let c = (origin_xz + p.centre).extend(0.0);
-        let centre = Vec3::new(c.x, sea_level_y, c.y);
-        if !sphere_in_frustum(&planes, centre, p.radius + swell_m) {
-            continue;
-        }
-        match runs.last_mut() {
-            Some(run) if run.end == p.first => run.end = p.first + p.count,
-            _ => runs.push(p.first..p.first + p.count),
-        }
+/// What the scene pass draws and with what.
+#[derive(Clone, Copy)]
+struct SceneDraw<'a> {
+    scene: &'a RenderScene,
+    targets: &'a Targets,
+    pipelines: &'a FramePipelines,
+    drawn: &'a Drawn<'a>,
+    uniform: &'a FrameUniform,
+    waves: &'a WavesUniform,
+    snow: &'a SnowUniform,
+}
+
+/// The marine snow's uniform: denser as the water turns murky, drifting
+/// with the current.
+fn snow_uniform(scene: &RenderScene) -> SnowUniform {
+    let turbidity = ((WaterOptics::RANGE_M.1 - scene.water.visibility_m)
+        / (WaterOptics::RANGE_M.1 - WaterOptics::RANGE_M.0))
+        .clamp(0.0, 1.0) as f32;
+    let specks = (SNOW_SPECKS_CLEAR as f32 * (1.0 + 6.0 * turbidity)) as u32;
+    let per_cell = specks.div_ceil(SNOW_CELLS_PER_AXIS.pow(3));
+    let drift = scene.current_mps * scene.time_s as f32;
+    SnowUniform {
+        drift: [drift.x, drift.y, drift.z, SNOW_BOX_HALF_M],
+        size: [SNOW_SPECK_RADIUS_M, per_cell as f32, 0.0, 0.0],
     }
-    runs
 }
 
 /// A depth-only render pass that clears `view` to the far plane.
@@ -1253,43 +1199,6 @@ mod tests {
 
     fn variants(s: &RenderScene) -> FrameVariants {
         FrameVariants::of(s, SCALED, (None, false), false)
-    }
-
-    #[test]
-    fn the_surface_draws_the_patches_in_view_and_skips_those_behind() {
-        let (vertices, indices, patches) = surface_grid();
-        let total: u32 = patches.iter().map(|p| p.count).sum();
-        assert_eq!(
-            total as usize,
-            indices.len(),
-            "the patches cover the grid once"
-        );
-        let mut s = RenderScene::open_water(15.0);
-        s.camera.position = Vec3::new(0.0, -3.0, 0.0);
-        s.camera.forward = Vec3::NEG_Z;
-        let view_proj = glam::Mat4::from_cols_array_2d(&Renderer::uniform(&s, 960, 540).view_proj);
-        let runs = visible_surface(&patches, view_proj, (glam::Vec2::ZERO, 0.0), 0.5);
-        let drawn = |x: f32, z: f32| {
-            // The index of the grid vertex nearest (x, z) lies in a drawn run.
-            let v = vertices
-                .iter()
-                .enumerate()
-                .min_by(|a, b| {
-                    let d = |p: &[f32; 2]| (p[0] - x).powi(2) + (p[1] - z).powi(2);
-                    d(a.1).total_cmp(&d(b.1))
-                })
-                .map(|(i, _)| i as u32)
-                .unwrap();
-            runs.iter()
-                .any(|r| indices[r.start as usize..r.end as usize].contains(&v))
-        };
-        assert!(drawn(0.0, -1.0) && drawn(3.0, -10.0), "overhead and ahead");
-        assert!(
-            !drawn(0.0, 30.0) && !drawn(-30.0, 25.0),
-            "behind the camera"
-        );
-        let count: u32 = runs.iter().map(|r| r.end - r.start).sum();
-        assert!(count < total / 2, "{count} of {total} indices drawn");
     }
 
     #[test]

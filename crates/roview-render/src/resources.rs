@@ -281,7 +281,11 @@ pub(crate) struct Resources {
     meter_now: Option<Meter>,
     meters: Vec<(u32, Meter)>,
     /// The sea surface grid: vertices, indices and the patches they run in.
-    pub grid: Option<(wgpu::Buffer, wgpu::Buffer, Vec<crate::passes::GridPatch>)>,
+    pub grid: Option<(
+        wgpu::Buffer,
+        wgpu::Buffer,
+        Vec<crate::surface_grid::GridPatch>,
+    )>,
     /// The daylight field and what it was baked for.
     pub daylight: Option<crate::daylight::DaylightField>,
     /// Set only while `Renderer::warm_up` draws: the daylight field's

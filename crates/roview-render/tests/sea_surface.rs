@@ -293,9 +293,8 @@ fn the_veil_under_an_overhang_has_no_bands() {
     // The surface seen from below, 8–16 m off under the deck: the frame's
     // upper third.
     let rows = (h / 3) as usize * w as usize;
-    let mean = |f: &roview_render::Frame| {
-        f.radiance[..rows].iter().map(lum).sum::<f32>() / rows as f32
-    };
+    let mean =
+        |f: &roview_render::Frame| f.radiance[..rows].iter().map(lum).sum::<f32>() / rows as f32;
     let (a, b) = (frame_at(6.0, true), frame_at(6.1, true));
     let open = mean(&frame_at(6.0, false));
     // Not vacuous: the deck shades the water under it.
@@ -310,5 +309,9 @@ fn the_veil_under_an_overhang_has_no_bands() {
         .map(|(p, q)| (lum(p) - lum(q)).abs() / lum(p).max(1e-6))
         .fold(0.0f32, f32::max);
     // 0.5% smooth; 10% with the bands.
-    assert!(worst < 0.02, "a 0.1° tilt changed a pixel by {:.1}%", 100.0 * worst);
+    assert!(
+        worst < 0.02,
+        "a 0.1° tilt changed a pixel by {:.1}%",
+        100.0 * worst
+    );
 }
