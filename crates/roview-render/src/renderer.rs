@@ -353,120 +353,8 @@ impl Renderer {
         adapter_name: String,
         src: &ShaderSources,
     ) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                format!("{}\n{}\n{}", src.common, src.materials, src.scene).into(),
-            ),
-        });
-        let post_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("post.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(src.post.as_str().into()),
-        });
-        let snow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("snow.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.snow).into()),
-        });
-        let surface_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("surface.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{}\n{}", src.common, src.surface).into()),
-        });
-        let uniform_entry = |binding| {
-            uniform_entry(
-                binding,
-                wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
-            )
-        };
-        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame"),
-            entries: &[uniform_entry(0)],
-        });
-        let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("surface"),
-            entries: &[uniform_entry(0), uniform_entry(1)],
-        });
-        // The water volume, sampled by the scene, backdrop and surface
-        // (group 2).
-        let water_in_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("water volume"),
-            entries: &[
-                texture_entry(1, wgpu::TextureViewDimension::D3, true),
-                sampler_entry(2),
-            ],
-        });
-        let empty_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("empty"),
-            entries: &[],
-        });
-        let surface_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("surface"),
-                bind_group_layouts: &[
-                    Some(&surface_layout),
-                    Some(&empty_layout),
-                    Some(&water_in_layout),
-                ],
-                immediate_size: 0,
-            });
-        let snow_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("snow"),
-            bind_group_layouts: &[Some(&surface_layout)],
-            immediate_size: 0,
-        });
-        let lamps_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("lamps"),
-            entries: &[
-                uniform_entry(0),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-                // The daylight field and its bilinear sampler.
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let shadow_view_layout =
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("shadow view"),
-                entries: &[uniform_entry(0)],
-            });
-        let shadow_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("shadow.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(src.shadow.as_str().into()),
-        });
-        let shadow_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shadow"),
-                bind_group_layouts: &[Some(&shadow_view_layout)],
-                immediate_size: 0,
-            });
+        let modules = Modules::new(&device, src);
+        let layouts = Layouts::new(&device);
         let position_only = [wgpu::VertexAttribute {
             format: wgpu::VertexFormat::Float32x3,
             offset: 0,
@@ -475,153 +363,63 @@ impl Renderer {
         let shadow_pipeline = depth_only_pipeline(
             &device,
             "shadow",
-            &shadow_pipeline_layout,
-            (&shadow_module, "vs_shadow"),
+            &layouts.shadow_pipeline,
+            (&modules.shadow, "vs_shadow"),
             &position_only,
         );
-        let hard_shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("hard shadow"),
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
-        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[
-                Some(&bind_layout),
-                Some(&lamps_layout),
-                Some(&water_in_layout),
-            ],
-            immediate_size: 0,
-        });
-        let water_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("water volume"),
-            bind_group_layouts: &[Some(&bind_layout), Some(&lamps_layout)],
-            immediate_size: 0,
-        });
-        let texture_entry = |binding, filterable| {
-            texture_entry(binding, wgpu::TextureViewDimension::D2, filterable)
-        };
-        let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("post"),
-            entries: &[
-                texture_entry(0, true),
-                uniform_entry(1),
-                sampler_entry(2),
-                texture_entry(4, false),
-            ],
-        });
-        let post_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("post"),
-            bind_group_layouts: &[Some(&post_layout)],
-            immediate_size: 0,
-        });
         let meter_pipeline = fullscreen_pipeline(
             &device,
-            ("auto exposure", &post_pipeline_layout),
-            (&post_module, "vs_post", "fs_meter"),
+            ("auto exposure", &layouts.post_pipeline),
+            (&modules.post, "vs_post", "fs_meter"),
             &[],
             METER_FORMAT.into(),
         );
-        // The snow pass shares the surface pass's two-uniform layout; its
-        // specks are blended (a defocused one is a faint disc) without
-        // writing depth or range, and keep the radiance's alpha (the
-        // veil's share) of what lies behind them.
-        let snow_pipeline = blended_pipeline(
-            &device,
-            ("snow", &snow_pipeline_layout, &snow_module),
-            ("vs_snow", "fs_snow"),
-            &[],
-            (
-                wgpu::BlendState {
-                    color: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::SrcAlpha,
-                        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                    alpha: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::Zero,
-                        dst_factor: wgpu::BlendFactor::One,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                },
-                false,
-            ),
-            &[],
-        );
         // The depth prepass: every mesh's depth first, so the costly scene
         // shading runs once per pixel (LessEqual) whatever the draw order.
-        let prepass_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("depth prepass"),
-            bind_group_layouts: &[Some(&bind_layout)],
-            immediate_size: 0,
-        });
         let prepass_pipeline = depth_only_pipeline(
             &device,
             "depth prepass",
-            &prepass_layout,
-            (&module, "vs_main"),
+            &layouts.prepass_pipeline,
+            (&modules.scene, "vs_main"),
             &MESH_ATTRIBUTES,
         );
-        let linear_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("linear clamp"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        let timestamps = Timestamps::new(&device, &queue);
-        let bufs = {
-            let size = std::mem::size_of::<FrameUniform>();
-            let frame = uniform_buffer(&device, "frame", size);
-            let waves = uniform_buffer(&device, "waves", std::mem::size_of::<WavesUniform>());
-            let snow = uniform_buffer(&device, "snow", std::mem::size_of::<SnowUniform>());
-            let shadow_view = || {
-                let b = uniform_buffer(&device, "shadow view", 64);
-                let g = uniform_bind(&device, "shadow view", &shadow_view_layout, &[&b]);
-                (b, g)
-            };
-            FrameBuffers {
-                frame_bind: uniform_bind(&device, "frame", &bind_layout, &[&frame]),
-                surface_bind: uniform_bind(&device, "surface", &surface_layout, &[&frame, &waves]),
-                snow_bind: uniform_bind(&device, "snow", &surface_layout, &[&frame, &snow]),
-                lamps: uniform_buffer(&device, "lamps", std::mem::size_of::<LampsUniform>()),
-                shadow_views: [shadow_view(), shadow_view()],
-                post: uniform_buffer(&device, "post", std::mem::size_of::<PostUniform>()),
-                frame,
-                waves,
-                snow,
-            }
+        let snow_pipeline = snow_pipeline(&device, &layouts.snow_pipeline, &modules.snow);
+        let sampler = |label, filter, compare| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                mag_filter: filter,
+                min_filter: filter,
+                compare,
+                ..Default::default()
+            })
         };
+        let less_equal = Some(wgpu::CompareFunction::LessEqual);
+        let (nearest, linear) = (wgpu::FilterMode::Nearest, wgpu::FilterMode::Linear);
+        let timestamps = Timestamps::new(&device, &queue);
         Self {
-            bufs,
+            bufs: FrameBuffers::new(&device, &layouts),
             prepass_pipeline,
-            water_layout,
-            water_in_layout,
-            surface_module,
-            surface_pipeline_layout,
             daylight: DaylightPipelines::new(&device, &src.daylight),
-            linear_sampler,
-            post_module,
-            post_pipeline_layout,
+            linear_sampler: sampler("linear clamp", linear, None),
+            shadow_sampler: sampler("shadow", linear, less_equal),
+            hard_shadow_sampler: sampler("hard shadow", nearest, less_equal),
+            post_module: modules.post,
             meter_pipeline,
             res: Mutex::new(Resources::default()),
             timestamps,
             device,
             queue,
-            scene_module: module,
-            scene_layout: layout,
+            scene_module: modules.scene,
+            surface_module: modules.surface,
             snow_pipeline,
-            post_layout,
-            lamps_layout,
             shadow_pipeline,
-            shadow_sampler,
-            hard_shadow_sampler,
+            water_layout: layouts.water_pipeline,
+            water_in_layout: layouts.water_in,
+            surface_pipeline_layout: layouts.surface_pipeline,
+            post_pipeline_layout: layouts.post_pipeline,
+            scene_layout: layouts.scene_pipeline,
+            post_layout: layouts.post,
+            lamps_layout: layouts.lamps,
             adapter_name,
             software: false,
             shaders_loaded_at: None,
@@ -792,6 +590,216 @@ fn fullscreen_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The renderer's shader modules, each pass's WGSL with what it shares
+/// prepended.
+struct Modules {
+    scene: wgpu::ShaderModule,
+    post: wgpu::ShaderModule,
+    snow: wgpu::ShaderModule,
+    surface: wgpu::ShaderModule,
+    shadow: wgpu::ShaderModule,
+}
+
+impl Modules {
+    fn new(device: &wgpu::Device, src: &ShaderSources) -> Self {
+        let module = |label, wgsl: String| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+            })
+        };
+        Self {
+            scene: module(
+                "scene.wgsl",
+                format!("{}\n{}\n{}", src.common, src.materials, src.scene),
+            ),
+            post: module("post.wgsl", src.post.clone()),
+            snow: module("snow.wgsl", format!("{}\n{}", src.common, src.snow)),
+            surface: module("surface.wgsl", format!("{}\n{}", src.common, src.surface)),
+            shadow: module("shadow.wgsl", src.shadow.clone()),
+        }
+    }
+}
+
+/// The bind group layouts and pipeline layouts of the passes.
+struct Layouts {
+    /// Group 0 of the scene passes: the frame's uniform.
+    frame: wgpu::BindGroupLayout,
+    /// The frame's and a pass's own uniform (surface, snow).
+    surface: wgpu::BindGroupLayout,
+    /// The water volume, sampled by the scene, backdrop and surface
+    /// (group 2).
+    water_in: wgpu::BindGroupLayout,
+    /// The lamps' uniform, shadow maps and the daylight field (group 1).
+    lamps: wgpu::BindGroupLayout,
+    shadow_view: wgpu::BindGroupLayout,
+    post: wgpu::BindGroupLayout,
+    scene_pipeline: wgpu::PipelineLayout,
+    water_pipeline: wgpu::PipelineLayout,
+    surface_pipeline: wgpu::PipelineLayout,
+    snow_pipeline: wgpu::PipelineLayout,
+    shadow_pipeline: wgpu::PipelineLayout,
+    prepass_pipeline: wgpu::PipelineLayout,
+    post_pipeline: wgpu::PipelineLayout,
+}
+
+impl Layouts {
+    fn new(device: &wgpu::Device) -> Self {
+        let uniform = |binding| {
+            uniform_entry(
+                binding,
+                wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
+            )
+        };
+        let group = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
+        };
+        let frame = group("frame", &[uniform(0)]);
+        let surface = group("surface", &[uniform(0), uniform(1)]);
+        let water_in = group(
+            "water volume",
+            &[
+                texture_entry(1, wgpu::TextureViewDimension::D3, true),
+                sampler_entry(2),
+            ],
+        );
+        let empty = group("empty", &[]);
+        let lamps = group("lamps", &lamps_entries(uniform(0)));
+        let shadow_view = group("shadow view", &[uniform(0)]);
+        let flat = |binding, filterable| {
+            texture_entry(binding, wgpu::TextureViewDimension::D2, filterable)
+        };
+        let post = group(
+            "post",
+            &[flat(0, true), uniform(1), sampler_entry(2), flat(4, false)],
+        );
+        let pipeline = |label, groups: &[Option<&wgpu::BindGroupLayout>]| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: groups,
+                immediate_size: 0,
+            })
+        };
+        Self {
+            scene_pipeline: pipeline("scene", &[Some(&frame), Some(&lamps), Some(&water_in)]),
+            water_pipeline: pipeline("water volume", &[Some(&frame), Some(&lamps)]),
+            surface_pipeline: pipeline("surface", &[Some(&surface), Some(&empty), Some(&water_in)]),
+            snow_pipeline: pipeline("snow", &[Some(&surface)]),
+            shadow_pipeline: pipeline("shadow", &[Some(&shadow_view)]),
+            prepass_pipeline: pipeline("depth prepass", &[Some(&frame)]),
+            post_pipeline: pipeline("post", &[Some(&post)]),
+            frame,
+            surface,
+            water_in,
+            lamps,
+            shadow_view,
+            post,
+        }
+    }
+}
+
+/// The lamps' group: their uniform (`uniform`), the side lamps' shadow
+/// maps and comparison sampler, and the daylight field with its bilinear
+/// sampler.
+fn lamps_entries(uniform: wgpu::BindGroupLayoutEntry) -> [wgpu::BindGroupLayoutEntry; 5] {
+    let visibility = wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty,
+        count: None,
+    };
+    [
+        uniform,
+        entry(
+            1,
+            wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Depth,
+                view_dimension: wgpu::TextureViewDimension::D2Array,
+                multisampled: false,
+            },
+        ),
+        entry(
+            2,
+            wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+        ),
+        entry(
+            3,
+            wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+        ),
+        entry(
+            4,
+            wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        ),
+    ]
+}
+
+impl FrameBuffers {
+    /// The per-frame uniforms, written with `write_buffer` each frame, and
+    /// the bind groups over them.
+    fn new(device: &wgpu::Device, layouts: &Layouts) -> Self {
+        let frame = uniform_buffer(device, "frame", std::mem::size_of::<FrameUniform>());
+        let waves = uniform_buffer(device, "waves", std::mem::size_of::<WavesUniform>());
+        let snow = uniform_buffer(device, "snow", std::mem::size_of::<SnowUniform>());
+        let shadow_view = || {
+            let b = uniform_buffer(device, "shadow view", 64);
+            let g = uniform_bind(device, "shadow view", &layouts.shadow_view, &[&b]);
+            (b, g)
+        };
+        Self {
+            frame_bind: uniform_bind(device, "frame", &layouts.frame, &[&frame]),
+            surface_bind: uniform_bind(device, "surface", &layouts.surface, &[&frame, &waves]),
+            snow_bind: uniform_bind(device, "snow", &layouts.surface, &[&frame, &snow]),
+            lamps: uniform_buffer(device, "lamps", std::mem::size_of::<LampsUniform>()),
+            shadow_views: [shadow_view(), shadow_view()],
+            post: uniform_buffer(device, "post", std::mem::size_of::<PostUniform>()),
+            frame,
+            waves,
+            snow,
+        }
+    }
+}
+
+/// The snow pass: it shares the surface pass's two-uniform layout; its
+/// specks are blended (a defocused one is a faint disc) without writing
+/// depth or range, and keep the radiance's alpha (the veil's share) of
+/// what lies behind them.
+fn snow_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+) -> wgpu::RenderPipeline {
+    blended_pipeline(
+        device,
+        ("snow", layout, module),
+        ("vs_snow", "fs_snow"),
+        &[],
+        (
+            wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::SrcAlpha,
+                    dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+            },
+            false,
+        ),
+        &[],
+    )
 }
 
 /// A depth-tested pipeline that blends into the radiance (with `blend`)
