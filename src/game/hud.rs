@@ -362,157 +362,185 @@ pub fn hud(ctx: &egui::Context, d: &HudData, show: &HudToggles, visible: bool) {
         reticle(&painter, screen, d.lock.as_ref());
     }
     if show.telemetry {
-        card("telemetry")
-            .anchor(Align2::LEFT_TOP, vec2(16.0, 60.0))
-            .fixed_size(vec2(210.0, 0.0))
-            .show(ctx, |ui| {
-                heading_tape(ui, d.heading_deg);
-                let row = |ui: &mut egui::Ui, k: &str, v: String| {
-                    ui.horizontal(|ui| {
-                        ui.label(RichText::new(k).weak());
-                        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                            ui.label(RichText::new(v).monospace().strong());
-                        });
-                    });
-                };
-                row(ui, "Heading", format!("{:03.0}°", d.heading_deg));
-                row(ui, "Depth", metres(d.depth_m, 1));
-                row(
-                    ui,
-                    "Altitude",
-                    d.altitude_m
-                        .map_or("no lock".into(), |a| format!("{a:.1} m")),
-                );
-                let over_ground = |v: Option<f64>| {
-                    v.map_or("no lock".into(), |v| {
-                        format!("{:+.2} m/s", no_minus_zero(v, 0.005))
-                    })
-                };
-                row(ui, "Surge", over_ground(d.surge_mps));
-                row(ui, "Heave", over_ground(d.heave_up_mps));
-                row(ui, "USBL", usbl_fix(d.fix));
-                row(
-                    ui,
-                    "Yaw rate",
-                    format!("{:+.0} °/s", no_minus_zero(d.yaw_rate_dps, 0.5)),
-                );
-                row(
-                    ui,
-                    "Camera tilt",
-                    format!("{:+.0}°", no_minus_zero(d.tilt_deg, 0.5)),
-                );
-                row(ui, "Lamps", if d.lights { "on" } else { "off" }.into());
-                let hold = match d.heading_hold {
-                    None => "off".to_owned(),
-                    Some(None) => "on".to_owned(),
-                    Some(Some(deg)) => format!("{deg:03.0}°"),
-                };
-                row(ui, "Heading hold", hold);
-                let depth = match d.depth_hold {
-                    None => "off".to_owned(),
-                    Some(None) => "on".to_owned(),
-                    Some(Some(m)) => format!("{m:.1} m"),
-                };
-                row(ui, "Depth hold", depth);
-            });
+        telemetry_card(ctx, d);
     }
     if show.mission {
-        egui::Area::new(egui::Id::unique("mission"))
-            .anchor(Align2::CENTER_TOP, vec2(0.0, 12.0))
-            .show(ctx, |ui| {
-                egui::Frame::new()
-                    .fill(PANEL)
-                    .corner_radius(8.0)
-                    .inner_margin(vec2(16.0, 6.0))
-                    .show(ui, |ui| {
-                        ui.horizontal(|ui| {
-                            if let Some((score, captured, total)) = d.mission {
-                                ui.label(
-                                    RichText::new(format!("GA components {captured}/{total}"))
-                                        .strong(),
-                                );
-                                ui.separator();
-                                ui.label(RichText::new(format!("Score {score}")).strong());
-                                ui.separator();
-                            }
-                            ui.label(
-                                RichText::new(roview_game::mm_ss(d.dive_s))
-                                    .monospace()
-                                    .strong(),
-                            );
-                        });
-                    });
-            });
+        mission_bar(ctx, d);
     }
     if show.stream
-        && let Some((url, viewers, fps)) = &d.stream
+        && let Some(stream) = &d.stream
     {
-        card("stream")
-            .anchor(Align2::RIGHT_TOP, vec2(-16.0, 60.0))
-            .show(ctx, |ui| {
-                ui.label(RichText::new("Instructor stream").strong().color(ACCENT));
-                ui.label(RichText::new(url).monospace().small());
-                ui.label(format!("{viewers} watching · {fps:.0} fps"));
-            });
+        stream_card(ctx, stream);
     }
     if show.tether
-        && let Some((deployed, capacity, strain, state)) = &d.tether
+        && let Some(tether) = &d.tether
     {
-        card("tether")
-            .anchor(Align2::LEFT_BOTTOM, vec2(16.0, -16.0))
-            .fixed_size(vec2(240.0, 0.0))
-            .show(ctx, |ui| {
-                ui.label(RichText::new("Umbilical").strong());
-                ui.label(format!("{deployed:.1} m out of {capacity:.0} m"));
-                // A full circle one way twists the cable once round the
-                // vehicle: unwind before it comes to that.
-                let turns = no_minus_zero(d.turns, 0.05);
-                let colour = if turns.abs() >= 1.0 { WARN } else { TEXT };
-                ui.label(RichText::new(format!("Turns {turns:+.1}")).color(colour));
-                ui.add(
-                    egui::ProgressBar::new((deployed / capacity.max(1.0)) as f32)
-                        .text("reel")
-                        .fill(ACCENT.linear_multiply(0.6)),
-                );
-                let colour = match (*strain, state) {
-                    (_, TetherState::Snagged) => ALARM,
-                    (s, _) if s > 0.8 => ALARM,
-                    (s, _) if s > 0.5 => WARN,
-                    _ => ACCENT,
-                };
-                ui.add(
-                    egui::ProgressBar::new(*strain as f32)
-                        .text("strain")
-                        .fill(colour),
-                );
-                let (text, colour) = match state {
-                    TetherState::Snagged => ("SNAGGED: back out the way you came", ALARM),
-                    TetherState::ReachLimit => ("At the reach limit: paying out", WARN),
-                    TetherState::Slack => ("Slack", TEXT),
-                };
-                ui.label(RichText::new(text).color(colour).strong());
-            });
+        tether_card(ctx, tether, d.turns);
     }
     if show.controls {
-        card("controls")
-            .anchor(Align2::RIGHT_BOTTOM, vec2(-16.0, -16.0))
-            .show(ctx, |ui| {
-                let name = match &d.device {
-                    Device::Keyboard => "Keyboard".to_owned(),
-                    Device::Gamepad { name } => name.clone(),
-                };
-                ui.label(RichText::new(name).strong().color(ACCENT));
-                egui::Grid::new("guide")
-                    .spacing(vec2(10.0, 0.0))
-                    .show(ui, |ui| {
-                        for (control, action) in control_guide(&d.device) {
-                            ui.label(RichText::new(control).monospace().small());
-                            ui.label(RichText::new(action).small());
-                            ui.end_row();
-                        }
-                    });
-            });
+        controls_card(ctx, &d.device);
     }
+}
+
+/// The vehicle's state, top left: the heading tape and a row a reading.
+fn telemetry_card(ctx: &egui::Context, d: &HudData) {
+    card("telemetry")
+        .anchor(Align2::LEFT_TOP, vec2(16.0, 60.0))
+        .fixed_size(vec2(210.0, 0.0))
+        .show(ctx, |ui| {
+            heading_tape(ui, d.heading_deg);
+            let row = |ui: &mut egui::Ui, k: &str, v: String| {
+                ui.horizontal(|ui| {
+                    ui.label(RichText::new(k).weak());
+                    ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                        ui.label(RichText::new(v).monospace().strong());
+                    });
+                });
+            };
+            row(ui, "Heading", format!("{:03.0}°", d.heading_deg));
+            row(ui, "Depth", metres(d.depth_m, 1));
+            row(
+                ui,
+                "Altitude",
+                d.altitude_m
+                    .map_or("no lock".into(), |a| format!("{a:.1} m")),
+            );
+            let over_ground = |v: Option<f64>| {
+                v.map_or("no lock".into(), |v| {
+                    format!("{:+.2} m/s", no_minus_zero(v, 0.005))
+                })
+            };
+            row(ui, "Surge", over_ground(d.surge_mps));
+            row(ui, "Heave", over_ground(d.heave_up_mps));
+            row(ui, "USBL", usbl_fix(d.fix));
+            row(
+                ui,
+                "Yaw rate",
+                format!("{:+.0} °/s", no_minus_zero(d.yaw_rate_dps, 0.5)),
+            );
+            row(
+                ui,
+                "Camera tilt",
+                format!("{:+.0}°", no_minus_zero(d.tilt_deg, 0.5)),
+            );
+            row(ui, "Lamps", if d.lights { "on" } else { "off" }.into());
+            let hold = match d.heading_hold {
+                None => "off".to_owned(),
+                Some(None) => "on".to_owned(),
+                Some(Some(deg)) => format!("{deg:03.0}°"),
+            };
+            row(ui, "Heading hold", hold);
+            let depth = match d.depth_hold {
+                None => "off".to_owned(),
+                Some(None) => "on".to_owned(),
+                Some(Some(m)) => format!("{m:.1} m"),
+            };
+            row(ui, "Depth hold", depth);
+        });
+}
+
+/// The mission's progress and the dive clock, top centre.
+fn mission_bar(ctx: &egui::Context, d: &HudData) {
+    egui::Area::new(egui::Id::unique("mission"))
+        .anchor(Align2::CENTER_TOP, vec2(0.0, 12.0))
+        .show(ctx, |ui| {
+            egui::Frame::new()
+                .fill(PANEL)
+                .corner_radius(8.0)
+                .inner_margin(vec2(16.0, 6.0))
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        if let Some((score, captured, total)) = d.mission {
+                            ui.label(
+                                RichText::new(format!("GA components {captured}/{total}")).strong(),
+                            );
+                            ui.separator();
+                            ui.label(RichText::new(format!("Score {score}")).strong());
+                            ui.separator();
+                        }
+                        ui.label(
+                            RichText::new(roview_game::mm_ss(d.dive_s))
+                                .monospace()
+                                .strong(),
+                        );
+                    });
+                });
+        });
+}
+
+/// Where the instructor's stream is served and who watches, top right.
+fn stream_card(ctx: &egui::Context, (url, viewers, fps): &(String, usize, f64)) {
+    card("stream")
+        .anchor(Align2::RIGHT_TOP, vec2(-16.0, 60.0))
+        .show(ctx, |ui| {
+            ui.label(RichText::new("Instructor stream").strong().color(ACCENT));
+            ui.label(RichText::new(url).monospace().small());
+            ui.label(format!("{viewers} watching · {fps:.0} fps"));
+        });
+}
+
+/// The umbilical: paid out, turns, reel and strain, and its state.
+fn tether_card(
+    ctx: &egui::Context,
+    (deployed, capacity, strain, state): &(f64, f64, f64, TetherState),
+    turns: f64,
+) {
+    card("tether")
+        .anchor(Align2::LEFT_BOTTOM, vec2(16.0, -16.0))
+        .fixed_size(vec2(240.0, 0.0))
+        .show(ctx, |ui| {
+            ui.label(RichText::new("Umbilical").strong());
+            ui.label(format!("{deployed:.1} m out of {capacity:.0} m"));
+            // A full circle one way twists the cable once round the
+            // vehicle: unwind before it comes to that.
+            let turns = no_minus_zero(turns, 0.05);
+            let colour = if turns.abs() >= 1.0 { WARN } else { TEXT };
+            ui.label(RichText::new(format!("Turns {turns:+.1}")).color(colour));
+            ui.add(
+                egui::ProgressBar::new((deployed / capacity.max(1.0)) as f32)
+                    .text("reel")
+                    .fill(ACCENT.linear_multiply(0.6)),
+            );
+            let colour = match (*strain, state) {
+                (_, TetherState::Snagged) => ALARM,
+                (s, _) if s > 0.8 => ALARM,
+                (s, _) if s > 0.5 => WARN,
+                _ => ACCENT,
+            };
+            ui.add(
+                egui::ProgressBar::new(*strain as f32)
+                    .text("strain")
+                    .fill(colour),
+            );
+            let (text, colour) = match state {
+                TetherState::Snagged => ("SNAGGED: back out the way you came", ALARM),
+                TetherState::ReachLimit => ("At the reach limit: paying out", WARN),
+                TetherState::Slack => ("Slack", TEXT),
+            };
+            ui.label(RichText::new(text).color(colour).strong());
+        });
+}
+
+/// The control guide for the device in use, bottom right.
+fn controls_card(ctx: &egui::Context, device: &Device) {
+    card("controls")
+        .anchor(Align2::RIGHT_BOTTOM, vec2(-16.0, -16.0))
+        .show(ctx, |ui| {
+            let name = match device {
+                Device::Keyboard => "Keyboard".to_owned(),
+                Device::Gamepad { name } => name.clone(),
+            };
+            ui.label(RichText::new(name).strong().color(ACCENT));
+            egui::Grid::new("guide")
+                .spacing(vec2(10.0, 0.0))
+                .show(ui, |ui| {
+                    for (control, action) in control_guide(device) {
+                        ui.label(RichText::new(control).monospace().small());
+                        ui.label(RichText::new(action).small());
+                        ui.end_row();
+                    }
+                });
+        });
 }
 
 /// The splash of the vehicle entering the water: droplets thrown up and
