@@ -12,6 +12,7 @@ use roview_marine::{HeaveMode, YawMode};
 use roview_render::{Quality, RenderScene, Renderer};
 use roview_sim::{Command, Lamps, Reel, Scenario};
 
+use super::hud::HudData;
 use crate::app_error::AppError;
 
 /// The game's photographs, px: the stream's default 960×540.
@@ -85,6 +86,71 @@ impl GameDive {
             trainee: None,
             dive,
         })
+    }
+
+    /// What the HUD shows of this dive, seen from `view`: the stream's
+    /// (URL, viewers, fps) if one is served, the pilot's device and a cue
+    /// the game holds, unless the launch has its own.
+    pub fn hud_data(
+        &self,
+        view: &roview_mission::CameraView,
+        stream: Option<(String, usize, f64)>,
+        device: roview_game::Device,
+        cue: Option<String>,
+    ) -> HudData {
+        let d = &self.dive;
+        let t = d.telemetry();
+        let nav = d.sensors().row(d.sim().time_s());
+        let state = d.sim().vehicle_state();
+        HudData {
+            heading_deg: nav.compass_deg.unwrap_or(t.heading_deg),
+            // What the sensors say, never the truth: the compass's
+            // heading, depth from the pressure sensor, altitude and speed from the DVL's
+            // bottom lock, position from the USBL fix.
+            depth_m: nav.depth_sensor_m,
+            altitude_m: nav.dvl_altitude_m,
+            surge_mps: nav.dvl_u_mps,
+            heave_up_mps: nav.dvl_w_mps.map(|w| -w),
+            fix: nav
+                .usbl_x_m
+                .zip(nav.usbl_z_m)
+                .zip(nav.usbl_age_s)
+                .map(|((x, z), age)| (x, -z, age)),
+            yaw_rate_dps: t.r_dps,
+            tilt_deg: t.camera_tilt_deg,
+            mission: d.survey().progress(d.sim().time_s()),
+            dive_s: d.sim().time_s(),
+            stream,
+            lock: if self.camera == CameraKind::Fpv {
+                d.survey().lock(&state)
+            } else {
+                None
+            },
+            turns: d.summary().net_turns,
+            tether: d.sim().tether().map(|tether| {
+                (
+                    tether.deployed_m(),
+                    tether.parameters().capacity_m,
+                    tether.strain(),
+                    tether.state(),
+                )
+            }),
+            device,
+            cue: (d.deploy().and_then(|p| p.cue()))
+                .map(str::to_owned)
+                .or(cue),
+            lights: d.sim().lamps().is_on(),
+            heading_hold: self.heading_hold.then(|| {
+                d.sim()
+                    .held_heading_rad()
+                    .map(roview_sim::frames::heading_deg_from_yaw)
+            }),
+            depth_hold: self.depth_hold.then(|| d.sim().held_depth_m()),
+            splash: d.splash().and_then(|(age, at)| {
+                let (x, y, depth) = view.project(at)?;
+                Some((age, x, y, depth))
+            }),
+        }
     }
 
     /// The pilot's command now, from the devices and the switches.

@@ -886,61 +886,10 @@ impl Game {
             .as_ref()
             .filter(|(_, until)| Instant::now() < *until)
             .map(|(t, _)| t.clone());
-        let hud_data = self.dive.as_ref().map(|g| {
-            let d = &g.dive;
-            let t = d.telemetry();
-            let nav = d.sensors().row(d.sim().time_s());
-            let state = d.sim().vehicle_state();
-            hud::HudData {
-                heading_deg: nav.compass_deg.unwrap_or(t.heading_deg),
-                // What the sensors say, never the truth: the compass's
-                // heading, depth from the pressure sensor, altitude and speed from the DVL's
-                // bottom lock, position from the USBL fix.
-                depth_m: nav.depth_sensor_m,
-                altitude_m: nav.dvl_altitude_m,
-                surge_mps: nav.dvl_u_mps,
-                heave_up_mps: nav.dvl_w_mps.map(|w| -w),
-                fix: nav
-                    .usbl_x_m
-                    .zip(nav.usbl_z_m)
-                    .zip(nav.usbl_age_s)
-                    .map(|((x, z), age)| (x, -z, age)),
-                yaw_rate_dps: t.r_dps,
-                tilt_deg: t.camera_tilt_deg,
-                mission: d.survey().progress(d.sim().time_s()),
-                dive_s: d.sim().time_s(),
-                stream: (self.stream.as_ref()).map(|(s, o)| (s.console_url(), s.viewers(), o.fps)),
-                lock: if g.camera == CameraKind::Fpv {
-                    d.survey().lock(&state)
-                } else {
-                    None
-                },
-                turns: d.summary().net_turns,
-                tether: d.sim().tether().map(|tether| {
-                    (
-                        tether.deployed_m(),
-                        tether.parameters().capacity_m,
-                        tether.strain(),
-                        tether.state(),
-                    )
-                }),
-                device: self.input.active_device().clone(),
-                cue: (d.deploy().and_then(|p| p.cue()))
-                    .map(str::to_owned)
-                    .or(cue.clone()),
-                lights: d.sim().lamps().is_on(),
-                heading_hold: g.heading_hold.then(|| {
-                    d.sim()
-                        .held_heading_rad()
-                        .map(roview_sim::frames::heading_deg_from_yaw)
-                }),
-                depth_hold: g.depth_hold.then(|| d.sim().held_depth_m()),
-                splash: d.splash().and_then(|(age, at)| {
-                    let (x, y, depth) = view.project(at)?;
-                    Some((age, x, y, depth))
-                }),
-            }
-        });
+        let stream = (self.stream.as_ref()).map(|(s, o)| (s.console_url(), s.viewers(), o.fps));
+        let device = self.input.active_device();
+        let hud_data = (self.dive.as_ref())
+            .map(|g| g.hud_data(&view, stream.clone(), device.clone(), cue.clone()));
         let audio = self.audio.is_available();
         let sonar = self.sonar_fan();
         let layer = self.egui.as_mut()?;
