@@ -389,6 +389,7 @@ fn the_games_stream_follows_each_dive_and_its_water() {
     // whose dive time does not go back.
     let mut dives: Vec<Vec<(f64, u64, [f64; 3])>> = Vec::new();
     let mut saw_result_between = false;
+    let mut saw_sonar = false;
     let mut last_time = f64::INFINITY;
     let hang_guard = std::time::Instant::now() + std::time::Duration::from_secs(150);
     while dives.len() < 3 && std::time::Instant::now() < hang_guard {
@@ -419,8 +420,15 @@ fn the_games_stream_follows_each_dive_and_its_water() {
             .and_then(|r| r.into_body().read_to_vec().ok());
         let rgb = jpeg.map_or([f64::NAN; 3], |j| mean_rgb_jpeg(&j));
         dives.last_mut().unwrap().push((time_s, seq, rgb));
+        // The sonar's fan, pinged and drawn on the game's sonar thread.
+        let fan = ureq::get(&format!("{url}/sonar.jpg"))
+            .call()
+            .ok()
+            .and_then(|r| r.into_body().read_to_vec().ok());
+        saw_sonar |= fan.is_some_and(|j| j.starts_with(&[0xFF, 0xD8]) && j.len() > 1000);
     }
     drop(child);
+    assert!(saw_sonar, "no sonar fan on the stream while diving");
     assert!(dives.len() >= 2, "saw {} dives on the stream", dives.len());
     assert!(saw_result_between, "the viewer was never told the result");
     // Frames arrive within 2 s of dive time of each start: a frame newer

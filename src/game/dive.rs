@@ -77,6 +77,13 @@ impl GameDive {
         };
         let mut dive = Dive::of_scenario(&scenario, setup)?;
         dive.builder_mut().set_quality(quality);
+        // Pinged on its own thread: a ping and its fans would hold up the
+        // frames they fall in.
+        if let Some(sonar) = dive.sonar_mut()
+            && let Err(e) = sonar.ping_on_worker()
+        {
+            tracing::warn!("the sonar pings on the game's thread: no worker ({e})");
+        }
         Ok(Self {
             lamps: Lamps::lit(scenario.render.lights),
             heading_hold: true,

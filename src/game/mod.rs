@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use roview_dive::{
-    CameraKind, FeedOptions, SceneBuilder, StreamFeed, publish_menu, write_rgba_png,
+    CameraKind, FanViewer, FeedOptions, SceneBuilder, StreamFeed, publish_menu, write_rgba_png,
 };
 use roview_game::{
     Action, DiveDirs, InputEvent, InputMapper, ResultsView, Screen, ScreenEvent, Screens, Settings,
@@ -702,6 +702,8 @@ impl Game {
             let watched = self.sonar_shown || self.stream.is_some();
             if let Some(sonar) = dive.dive.sonar_mut() {
                 sonar.set_active(watched);
+                let fan = hud::SONAR_FAN_SIZES_PX[self.sonar_size];
+                sonar.draw_fans(FanViewer::Pilot, self.sonar_shown.then_some(fan));
             }
             let lent = self.renderer.as_ref().map(|r| &r.renderer);
             match dive.advance(frame, &self.input, lent) {
@@ -833,7 +835,6 @@ impl Game {
             return None;
         }
         let sonar = self.dive.as_ref()?.dive.sonar()?;
-        let image = sonar.latest()?;
         let ctx = &self.egui.as_ref()?.ctx;
         let (w, h) = hud::SONAR_FAN_SIZES_PX[self.sonar_size];
         let drawn = FanDrawn {
@@ -844,7 +845,7 @@ impl Game {
         if stale {
             let fan = egui::ColorImage::from_rgba_unmultiplied(
                 [w as usize, h as usize],
-                &image.fan_rgba(w, h),
+                &sonar.fan_rgba(w, h)?,
             );
             match &mut self.sonar_texture {
                 Some((shown, texture)) => {

@@ -28,7 +28,7 @@ use crate::report;
 use crate::results::{DiveResults, Outcome};
 use crate::scene_builder::{CameraKind, SceneBuilder};
 use crate::sensors::DiveSensors;
-use crate::sonar_feed::SonarFeed;
+use crate::sonar_feed::{FanViewer, SonarFeed};
 use crate::survey::{SNAPSHOT_HEIGHT_PX, Survey};
 
 /// Events a dive keeps in memory at most (a long dive bumping along a
@@ -174,7 +174,10 @@ impl Dive {
             .zip(setup.gallery_px)
             .map(|(dir, px)| Gallery::new(dir.join("gallery"), px));
         let summary = RunSummary::begin(&world.config, world.steps, sim.vehicle_state().position_m);
-        let sensors = DiveSensors::new(&sim, &look, setup.sonar);
+        let mut sensors = DiveSensors::new(&sim, &look, setup.sonar);
+        if let (Some(sonar), true) = (sensors.sonar_mut(), setup.feed.is_some()) {
+            sonar.draw_fans(FanViewer::Stream, Some(crate::feed::SONAR_FAN_PX));
+        }
         Ok(Self {
             autopilot: look.mission.autopilot,
             deploy: setup.deploy.then(DeploySequence::new),
@@ -302,8 +305,8 @@ impl Dive {
         };
         events.steps = 1;
         let pinged = self.sensors.after_step(&self.sim);
-        if let (Some(feed), Some(image)) = (self.setup.feed.as_ref(), pinged) {
-            feed.submit_sonar(image);
+        if let (Some(feed), Some(sonar)) = (self.setup.feed.as_ref(), pinged) {
+            feed.submit_sonar(sonar);
         }
         let navigation = self.sensors.row(self.sim.time_s());
         self.recorder.record(step, command, &row, &navigation)?;

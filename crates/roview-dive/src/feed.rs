@@ -216,11 +216,14 @@ impl StreamFeed {
         self.stream.publish_plan(&view);
     }
 
-    /// Hands a sonar ping to the stream's `/sonar.jpg`, as the fan
-    /// pilots read.
-    pub fn submit_sonar(&self, image: &roview_sensors::SonarImage) {
+    /// Hands the sonar's latest picture to the stream's `/sonar.jpg`, as
+    /// the fan pilots read (drawn with the ping where the sonar pings on
+    /// its worker: [`crate::FanViewer::Stream`]).
+    pub fn submit_sonar(&self, sonar: &crate::SonarFeed) {
         let (w, h) = SONAR_FAN_PX;
-        self.stream.submit_sonar_rgba(w, h, &image.fan_rgba(w, h));
+        if let Some(rgba) = sonar.fan_rgba(w, h) {
+            self.stream.submit_sonar_rgba(w, h, &rgba);
+        }
     }
 
     /// The dive is over: the last frame requested is waited for and

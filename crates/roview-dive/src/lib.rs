@@ -8,7 +8,8 @@
 //! [`Gallery`], the results (`results.json`, one schema, with the
 //! [`Assessor`]'s metrics and a drill's marks), `report.html`
 //! ([`report`]), the vehicle's [`DiveSensors`] (depth, DVL and USBL
-//! always, the imaging sonar when asked), the [`Lesson`] (faults in force,
+//! always, the imaging sonar when asked: pinged as each ping falls due
+//! or, for the game, on a worker thread of its own, `sonar_worker`), the [`Lesson`] (faults in force,
 //! the event list) and an optional [`StreamFeed`] (the picture, the
 //! telemetry, the console's plan from [`plan`], the instructor's controls
 //! taken back as input). It is stepped one fixed step at a time
@@ -44,6 +45,7 @@ pub mod results;
 pub mod scene_builder;
 pub mod sensors;
 pub mod sonar_feed;
+mod sonar_worker;
 pub mod survey;
 
 pub use assessment::{Assessment, Assessor, Judged, MetricValue};
@@ -64,5 +66,5 @@ pub use results::{
 };
 pub use scene_builder::{CameraKind, FPV_AHEAD_M, FPV_FOV_Y_DEG, SceneBuilder, fpv_eye};
 pub use sensors::DiveSensors;
-pub use sonar_feed::{PING_HZ, SonarFeed};
+pub use sonar_feed::{FanViewer, PING_HZ, SonarFeed};
 pub use survey::{AutopilotReport, SNAPSHOT_HEIGHT_PX, Survey};

@@ -3,6 +3,8 @@
 //! imaging sonar (when the dive carries one), stepped together after
 //! each sim step.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 use roview_sensors::{ParryAcousticScene, SonarImage};
 use roview_sim::{Look, Sim};
@@ -16,7 +18,7 @@ const TRANSCEIVER_DEPTH_M: f64 = 1.0;
 
 /// A dive's sensors.
 pub struct DiveSensors {
-    structure: ParryAcousticScene,
+    structure: Arc<ParryAcousticScene>,
     navigation: Navigation,
     sonar: Option<SonarFeed>,
     seed: u64,
@@ -35,23 +37,19 @@ impl DiveSensors {
             .map_or(config.start_position_m, |t| t.anchor_m);
         let transceiver_m = DVec3::new(topside_m.x, -TRANSCEIVER_DEPTH_M, topside_m.z);
         Self {
-            structure: acoustic_world(sim, look),
+            structure: Arc::new(acoustic_world(sim, look)),
             navigation: Navigation::new(sim, transceiver_m, look.seed),
             sonar: sonar.then(|| SonarFeed::new(sim.dt_s(), look.seed, &config.vehicle.name)),
             seed: look.seed,
         }
     }
 
-    /// After each step: reads what is due; the new sonar image when the
-    /// sonar pinged.
-    pub fn after_step(&mut self, sim: &Sim) -> Option<&SonarImage> {
+    /// After each step: reads what is due; the sonar when a new picture
+    /// came.
+    pub fn after_step(&mut self, sim: &Sim) -> Option<&SonarFeed> {
         self.navigation.after_step(sim, &self.structure);
         let sonar = self.sonar.as_mut()?;
-        if sonar.after_step(sim, &self.structure) {
-            sonar.latest()
-        } else {
-            None
-        }
+        sonar.after_step(sim, &self.structure).then_some(&*sonar)
     }
 
     /// Pings the sonar now, fitting one if the dive carries none (a

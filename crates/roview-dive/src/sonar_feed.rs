@@ -4,6 +4,10 @@
 //! vehicle's mount. Turbidity never enters: the picture is the same at 5 m
 //! and at 35 m visibility.
 
+use std::borrow::Cow;
+use std::sync::Arc;
+use std::time::Duration;
+
 use glam::Vec3;
 use parry3d::math::Pose;
 use parry3d::shape::SharedShape;
@@ -13,6 +17,8 @@ use roview_sensors::{
 };
 use roview_sim::{Look, Sim};
 use roview_vessel::HarbourPart;
+
+use crate::sonar_worker::{FanPx, PingRequest, PingWorker};
 
 /// Pings a second (a Gemini 720is-class head runs 10–30 Hz).
 pub const PING_HZ: f64 = 10.0;
@@ -32,15 +38,35 @@ pub const GAIN_RANGE_DB: (f32, f32) = (10.0, 50.0);
 /// from the same scenario seed.
 const SPECKLE_SEED_KEY: u64 = 0x534F_4E41;
 
+/// Who looks at the sonar's fan, each at its own size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum FanViewer {
+    /// The pilot's HUD.
+    Pilot,
+    /// The instructor's stream (`/sonar.jpg`).
+    Stream,
+}
+
 /// A dive's sonar: the head, its mount, and its latest picture.
 pub struct SonarFeed {
     sonar: ImagingSonar,
     mount: SonarMount,
     seed: u64,
     every_steps: u64,
+    /// Pings asked for (each one's speckle is drawn by its index).
+    asked: u64,
+    /// Pings whose pictures came.
     pings: u64,
     latest: Option<SonarImage>,
     active: bool,
+    /// Where the pings run, when not on the caller's thread.
+    worker: Option<PingWorker>,
+    /// Pings dropped because the worker was still busy.
+    dropped: u64,
+    /// The fans each viewer wants drawn with each ping, and those drawn
+    /// of the latest picture.
+    fans_wanted: std::collections::BTreeMap<FanViewer, FanPx>,
+    fans: Vec<(FanPx, Vec<u8>)>,
 }
 
 impl SonarFeed {
@@ -55,33 +81,119 @@ impl SonarFeed {
             mount: SonarMount::default(),
             seed: seed ^ SPECKLE_SEED_KEY,
             every_steps: ((1.0 / PING_HZ) / dt_s).round().max(1.0) as u64,
+            asked: 0,
             pings: 0,
             latest: None,
             active: true,
+            worker: None,
+            dropped: 0,
+            fans_wanted: Default::default(),
+            fans: Vec::new(),
         }
     }
 
-    /// After each step: pings when one is due; returns whether it did.
-    pub fn after_step(&mut self, sim: &Sim, structure: &ParryAcousticScene) -> bool {
-        if !self.active || !sim.step_index().is_multiple_of(self.every_steps) {
-            return false;
+    /// Pings on a worker thread from now on (`sonar_worker`): a
+    /// picture comes a step or a few after its ping is asked for, and the
+    /// fans asked for with [`Self::draw_fans`] come drawn with it, so the
+    /// caller's frame never waits on either. Without it (headless runs,
+    /// tools and tests) each ping is made as it falls due.
+    pub fn ping_on_worker(&mut self) -> std::io::Result<()> {
+        if self.worker.is_none() {
+            self.worker = Some(PingWorker::spawn()?);
         }
-        self.ping(sim, structure);
+        Ok(())
+    }
+
+    /// The fan `viewer` wants drawn of each picture, or none.
+    pub fn draw_fans(&mut self, viewer: FanViewer, px: Option<(u32, u32)>) {
+        match px {
+            Some(px) => self.fans_wanted.insert(viewer, px),
+            None => self.fans_wanted.remove(&viewer),
+        };
+    }
+
+    /// The latest picture's fan at `w × h` (RGBA, [`SonarImage::fan_rgba`]):
+    /// as the worker drew it, or drawn now.
+    pub fn fan_rgba(&self, w: u32, h: u32) -> Option<Cow<'_, [u8]>> {
+        let image = self.latest.as_ref()?;
+        Some(match self.fans.iter().find(|(px, _)| *px == (w, h)) {
+            Some((_, rgba)) => Cow::Borrowed(rgba.as_slice()),
+            None => Cow::Owned(image.fan_rgba(w, h)),
+        })
+    }
+
+    /// Waits up to `timeout` for the worker's pings in flight and takes
+    /// the newest picture (tools and tests); whether none is left.
+    pub fn settle(&mut self, timeout: Duration) -> bool {
+        let settled = self.worker.as_ref().is_none_or(|w| w.settle(timeout));
+        self.collect();
+        settled
+    }
+
+    /// Pings dropped so far because the worker was still on the last.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// Takes the worker's newest picture; whether one came.
+    fn collect(&mut self) -> bool {
+        let Some(pinged) = self.worker.as_ref().and_then(PingWorker::take) else {
+            return false;
+        };
+        self.latest = Some(pinged.image);
+        self.fans = pinged.fans;
+        self.pings += 1;
         true
     }
 
-    /// Pings now from where the vehicle is, into the structure and the
-    /// cable as it lies this step.
+    /// After each step: pings when one is due (or hands it to the
+    /// worker); returns whether a new picture came.
+    pub fn after_step(&mut self, sim: &Sim, structure: &Arc<ParryAcousticScene>) -> bool {
+        let came = self.collect();
+        if !self.active || !sim.step_index().is_multiple_of(self.every_steps) {
+            return came;
+        }
+        let Some(worker) = &self.worker else {
+            self.ping(sim, structure);
+            return true;
+        };
+        let pose = self.pose(sim);
+        let request = PingRequest {
+            params: self.sonar.parameters().clone(),
+            structure: structure.clone(),
+            cable: cable_scene(sim, pose.position_m, self.sonar.parameters()),
+            pose,
+            seed: self.seed,
+            index: self.asked,
+            fans_px: self.fans_wanted.values().copied().collect(),
+        };
+        if worker.submit(request) {
+            self.asked += 1;
+        } else {
+            self.dropped += 1;
+        }
+        came
+    }
+
+    /// Pings now, on the caller's thread, from where the vehicle is, into
+    /// the structure and the cable as it lies this step.
     pub fn ping(&mut self, sim: &Sim, structure: &ParryAcousticScene) -> &SonarImage {
-        let state = sim.vehicle_state();
-        let pose = self.mount.pose(state.position_m, state.world_from_body);
+        let pose = self.pose(sim);
         let scene = WithCable {
             structure,
             cable: cable_scene(sim, pose.position_m, self.sonar.parameters()),
         };
-        let image = self.sonar.ping(&scene, &pose, self.seed, self.pings);
+        let image = self.sonar.ping(&scene, &pose, self.seed, self.asked);
+        self.asked += 1;
         self.pings += 1;
+        self.fans.clear();
         self.latest.insert(image)
+    }
+
+    /// The head's pose on the vehicle now.
+    fn pose(&self, sim: &Sim) -> roview_sensors::SonarPose {
+        let state = sim.vehicle_state();
+        self.mount.pose(state.position_m, state.world_from_body)
     }
 
     /// Pings only while someone looks (the HUD's fan shown, a stream fed):
@@ -101,7 +213,7 @@ impl SonarFeed {
         self.latest.as_ref()
     }
 
-    /// Pings so far.
+    /// Pings whose pictures have come.
     pub fn pings(&self) -> u64 {
         self.pings
     }
@@ -191,9 +303,9 @@ pub fn head_for_profile(profile: &str) -> SonarParameters {
 }
 
 /// The structure and the cable together: the nearer hit of the two.
-struct WithCable<'a> {
-    structure: &'a ParryAcousticScene,
-    cable: ParryAcousticScene,
+pub(crate) struct WithCable<'a> {
+    pub structure: &'a ParryAcousticScene,
+    pub cable: ParryAcousticScene,
 }
 
 impl AcousticScene for WithCable<'_> {

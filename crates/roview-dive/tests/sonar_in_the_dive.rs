@@ -2,7 +2,10 @@
 //! its range and bearing, and the picture is the same in 5 m and 35 m
 //! water (sound does not see the silt that blinds the camera).
 
-use roview_dive::{Dive, DiveSetup};
+use std::borrow::Cow;
+use std::time::Duration;
+
+use roview_dive::{Dive, DiveSetup, FanViewer};
 use roview_sim::Scenario;
 
 /// A vehicle at 5 m depth heading north with a 0.4 m pile `ahead_m`
@@ -120,4 +123,49 @@ fn each_vehicle_profile_carries_its_own_head() {
     };
     assert_eq!(beams("roview"), 256, "the inspection head");
     assert_eq!(beams("bluerov2"), 512, "an Oculus M750d's 512 beams");
+}
+
+/// A dive whose sonar pings on its worker thread (the game's) shows the
+/// same pictures as one pinging on the dive's own thread: each ping is
+/// the same pure function of the step's pose, the cable as it lay and the
+/// ping's index, whichever thread makes it; and the fan a viewer asked
+/// for comes drawn with it, the same to the byte as one drawn after.
+#[test]
+fn pings_on_the_worker_are_the_dives_own() {
+    let carrying = |worker: bool| {
+        let scenario = Scenario::parse(
+            "duration_s = 2.0\n[ocean]\npreset = \"still\"\n[start]\nposition_m = [0.0, -5.0, 0.0]\n\
+             [scene]\nseabed_depth_m = 20.0\n[[obstacle]]\nkind = \"pile\"\n\
+             position_m = [0.5, -20.0, -6.0]\nradius_m = 0.4\nheight_m = 19.5\n\
+             [[input]]\nt_s = 0.0\nsurge = 0.6\nyaw = 0.4\n",
+            "turning.toml",
+        )
+        .expect("a valid scenario");
+        let setup = DiveSetup {
+            sonar: true,
+            ..DiveSetup::quiet("turning.toml")
+        };
+        let mut dive = Dive::of_scenario(&scenario, setup).expect("a dive");
+        if worker {
+            let sonar = dive.sonar_mut().expect("carried");
+            sonar.ping_on_worker().expect("a thread");
+            sonar.draw_fans(FanViewer::Pilot, Some((160, 90)));
+        }
+        dive
+    };
+    let (mut own, mut worker) = (carrying(false), carrying(true));
+    // 0.6 s: six pings while the vehicle turns and moves.
+    for _ in 0..144 {
+        own.step(None, None).expect("a step");
+        worker.step(None, None).expect("a step");
+        // Waiting for each ping keeps every one (none dropped).
+        assert!(worker.sonar_mut().unwrap().settle(Duration::from_secs(60)));
+    }
+    let (a, b) = (own.sonar().unwrap(), worker.sonar().unwrap());
+    assert_eq!(b.dropped(), 0);
+    assert_eq!((a.pings(), b.pings()), (6, 6), "pings made");
+    assert_eq!(a.latest(), b.latest(), "the same picture");
+    let drawn = b.fan_rgba(160, 90).expect("a picture");
+    assert!(matches!(drawn, Cow::Borrowed(_)), "drawn on the worker");
+    assert_eq!(drawn, a.fan_rgba(160, 90).unwrap(), "the same fan");
 }
