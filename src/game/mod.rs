@@ -134,7 +134,7 @@ struct Game {
     /// Which of [`hud::SONAR_FAN_SIZES_PX`] the fan is drawn at (B).
     sonar_size: usize,
     sonar_texture: Option<(FanDrawn, egui::TextureHandle)>,
-    cue: Option<(String, Instant)>,
+    cue: Option<Cue>,
     /// The instructor's stream, fed by each dive in turn.
     stream: Option<(Arc<Stream>, FeedOptions)>,
     last_frame: Option<Instant>,
@@ -161,52 +161,9 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
     let dives = std::env::var_os("ROVIEW_DATA_DIR")
         .map(|d| DiveDirs::at(PathBuf::from(d).join("dives")))
         .or_else(DiveDirs::default_location);
-    let mut cue = None;
     let first_run = store.as_ref().is_none_or(|s| !s.path().exists());
-    let settings = match &store {
-        Some(store) => {
-            let loaded = store.load();
-            for w in &loaded.warnings {
-                tracing::warn!("{w}");
-            }
-            if !loaded.warnings.is_empty() {
-                cue = Some((
-                    "Your settings file could not be read: defaults are in use (see the log)"
-                        .to_owned(),
-                    Instant::now() + Duration::from_secs(6),
-                ));
-            }
-            loaded.settings
-        }
-        None => {
-            tracing::warn!("no config folder on this system: settings will not be kept");
-            Settings::default()
-        }
-    };
-    let library = VesselLibrary::discover();
-    let vessels: Vec<(String, String)> = library
-        .entries
-        .iter()
-        .filter_map(|e| e.description.as_ref().ok())
-        .map(|d| (d.name.clone(), d.title.clone()))
-        .collect();
-    let mut settings = settings;
-    // A saved vessel whose file has gone: fly the first installed one and
-    // say so, rather than finding nothing to show.
-    if !vessels.iter().any(|(name, _)| *name == settings.vessel) {
-        let Some((first, title)) = vessels.first() else {
-            return Err(AppError::Usage(
-                "no vessel is installed (assets/vessels or $ROVIEW_ASSETS/vessels)".into(),
-            ));
-        };
-        let text = format!(
-            "The saved vessel {} is not installed: {title} is chosen instead",
-            roview_vessel::shorten(&settings.vessel, 40)
-        );
-        tracing::warn!("{text}");
-        cue = Some((text, Instant::now() + Duration::from_secs(8)));
-        settings.vessel = first.clone();
-    }
+    let (mut settings, mut cue) = load_settings(store.as_ref());
+    let vessels = installed_vessels(&mut settings, &mut cue)?;
     // Every scenario asked for is checked before the window opens: a bad
     // file is the command line's error (exit 2), not a surprise mid-rota.
     let queued = (args.scenarios.iter())
@@ -266,26 +223,84 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
     event_loop
         .run_app(&mut game)
         .map_err(|e| AppError::Window(format!("the window's event loop failed: {e}")))?;
-    let (n, total) = game.dive_frames;
-    if n > 0 {
-        let ms = |d: Duration| d.as_secs_f64() * 1e3 / n as f64;
-        tracing::info!(
-            "dive frames: {n}, mean frame {:.1} ms (sim + render + HUD)",
-            ms(total)
-        );
-        let [sim, scene, ui, present] = game.stages;
-        tracing::info!(
-            "dive frame stages: sim {:.1} ms, scene {:.1} ms, HUD {:.1} ms, render and present {:.1} ms",
-            ms(sim),
-            ms(scene),
-            ms(ui),
-            ms(present)
-        );
-    }
+    log_dive_frames(game.dive_frames, game.stages);
     match game.error {
         Some(e) => Err(e),
         None => Ok(()),
     }
+}
+
+/// A line on screen and until when it shows.
+type Cue = (String, Instant);
+
+/// The saved settings, or the defaults where there are none or they
+/// cannot be read (with a cue saying so; the store keeps such a file
+/// aside).
+fn load_settings(store: Option<&SettingsStore>) -> (Settings, Option<Cue>) {
+    let Some(store) = store else {
+        tracing::warn!("no config folder on this system: settings will not be kept");
+        return (Settings::default(), None);
+    };
+    let loaded = store.load();
+    for w in &loaded.warnings {
+        tracing::warn!("{w}");
+    }
+    let cue = (!loaded.warnings.is_empty()).then(|| {
+        (
+            "Your settings file could not be read: defaults are in use (see the log)".to_owned(),
+            Instant::now() + Duration::from_secs(6),
+        )
+    });
+    (loaded.settings, cue)
+}
+
+/// The installed vessels (name, title). A saved vessel whose file has
+/// gone is replaced by the first installed one, and a cue says so,
+/// rather than finding nothing to show; none installed is an error.
+fn installed_vessels(
+    settings: &mut Settings,
+    cue: &mut Option<Cue>,
+) -> Result<Vec<(String, String)>, AppError> {
+    let library = VesselLibrary::discover();
+    let vessels: Vec<(String, String)> = (library.entries.iter())
+        .filter_map(|e| e.description.as_ref().ok())
+        .map(|d| (d.name.clone(), d.title.clone()))
+        .collect();
+    if !vessels.iter().any(|(name, _)| *name == settings.vessel) {
+        let Some((first, title)) = vessels.first() else {
+            return Err(AppError::Usage(
+                "no vessel is installed (assets/vessels or $ROVIEW_ASSETS/vessels)".into(),
+            ));
+        };
+        let text = format!(
+            "The saved vessel {} is not installed: {title} is chosen instead",
+            roview_vessel::shorten(&settings.vessel, 40)
+        );
+        tracing::warn!("{text}");
+        *cue = Some((text, Instant::now() + Duration::from_secs(8)));
+        settings.vessel = first.clone();
+    }
+    Ok(vessels)
+}
+
+/// Logs the dive frames' mean time and its stages (the benches read it).
+fn log_dive_frames((n, total): (u64, Duration), stages: [Duration; 4]) {
+    if n == 0 {
+        return;
+    }
+    let ms = |d: Duration| d.as_secs_f64() * 1e3 / n as f64;
+    tracing::info!(
+        "dive frames: {n}, mean frame {:.1} ms (sim + render + HUD)",
+        ms(total)
+    );
+    let [sim, scene, ui, present] = stages;
+    tracing::info!(
+        "dive frame stages: sim {:.1} ms, scene {:.1} ms, HUD {:.1} ms, render and present {:.1} ms",
+        ms(sim),
+        ms(scene),
+        ms(ui),
+        ms(present)
+    );
 }
 
 /// The scenario of the menu's choices: the chosen vessel at the quay, its
@@ -695,47 +710,11 @@ impl Game {
         }
         let mut marks = [Instant::now(); 5];
         // The dive's fixed steps.
-        if running && let Some(dive) = self.dive.as_mut() {
-            if let Some(r) = &self.renderer {
-                dive.dive.take_stream_pictures_from(r, dive.camera);
-            }
-            let watched = self.sonar_shown || self.stream.is_some();
-            if let Some(sonar) = dive.dive.sonar_mut() {
-                sonar.set_active(watched);
-                let fan = hud::SONAR_FAN_SIZES_PX[self.sonar_size];
-                sonar.draw_fans(FanViewer::Pilot, self.sonar_shown.then_some(fan));
-            }
-            let lent = self.renderer.as_ref().map(|r| &r.renderer);
-            match dive.advance(frame, &self.input, lent) {
-                Ok(events) => {
-                    if events.splash {
-                        self.audio.splash();
-                    }
-                    if events.shutter {
-                        self.audio.shutter();
-                    }
-                    for c in &events.captured {
-                        let text = format!("Captured {} · +{}", c.name, c.score);
-                        self.cue = Some((text, Instant::now() + Duration::from_secs(3)));
-                    }
-                    let t = dive.dive.telemetry();
-                    let thrust = (t.tau_x_n.hypot(t.tau_y_n).hypot(t.tau_z_n) / 120.0).min(1.0);
-                    self.audio.set_thrust(thrust);
-                    let strained = t.tether_strain.is_some_and(|s| s > 0.8)
-                        || t.tether_state == Some(roview_sim::TetherState::Snagged);
-                    if strained
-                        && self
-                            .warned_at
-                            .is_none_or(|w| now - w > Duration::from_millis(1500))
-                    {
-                        self.audio.warning();
-                        self.warned_at = Some(now);
-                    }
-                }
+        if running && self.dive.is_some() {
+            match self.step_dive(frame, now) {
+                Ok(true) => self.event(ScreenEvent::DiveEnded, event_loop),
+                Ok(false) => {}
                 Err(e) => return self.fail(event_loop, e),
-            }
-            if dive.dive.is_over() {
-                self.event(ScreenEvent::DiveEnded, event_loop);
             }
         } else {
             self.audio.set_thrust(0.0);
@@ -825,6 +804,50 @@ impl Game {
         if let Some(w) = &self.window {
             w.request_redraw();
         }
+    }
+
+    /// Steps the dive by the frame's wall time `frame`, with the sonar
+    /// pinging for whoever watches it, and sounds what happened; whether
+    /// the dive is over.
+    fn step_dive(&mut self, frame: Duration, now: Instant) -> Result<bool, AppError> {
+        let Some(dive) = self.dive.as_mut() else {
+            return Ok(false);
+        };
+        if let Some(r) = &self.renderer {
+            dive.dive.take_stream_pictures_from(r, dive.camera);
+        }
+        let watched = self.sonar_shown || self.stream.is_some();
+        if let Some(sonar) = dive.dive.sonar_mut() {
+            sonar.set_active(watched);
+            let fan = hud::SONAR_FAN_SIZES_PX[self.sonar_size];
+            sonar.draw_fans(FanViewer::Pilot, self.sonar_shown.then_some(fan));
+        }
+        let lent = self.renderer.as_ref().map(|r| &r.renderer);
+        let events = dive.advance(frame, &self.input, lent)?;
+        if events.splash {
+            self.audio.splash();
+        }
+        if events.shutter {
+            self.audio.shutter();
+        }
+        for c in &events.captured {
+            let text = format!("Captured {} · +{}", c.name, c.score);
+            self.cue = Some((text, Instant::now() + Duration::from_secs(3)));
+        }
+        let t = dive.dive.telemetry();
+        let thrust = (t.tau_x_n.hypot(t.tau_y_n).hypot(t.tau_z_n) / 120.0).min(1.0);
+        self.audio.set_thrust(thrust);
+        let strained = t.tether_strain.is_some_and(|s| s > 0.8)
+            || t.tether_state == Some(roview_sim::TetherState::Snagged);
+        if strained
+            && self
+                .warned_at
+                .is_none_or(|w| now - w > Duration::from_millis(1500))
+        {
+            self.audio.warning();
+            self.warned_at = Some(now);
+        }
+        Ok(dive.dive.is_over())
     }
 
     /// The sonar's fan texture for the HUD when it is shown, with its
