@@ -1,7 +1,8 @@
 //! The vehicle's forward-looking imaging sonar during a dive: the
 //! structure the sim holds as an acoustic scene (materials from what each
 //! collider is), pinged at the sonar's rate in sim steps from the
-//! vehicle's mount. Turbidity never enters: the picture is the same at 5 m
+//! vehicle's mount, on the caller's thread or on a worker of its own
+//! (`sonar_worker`, the game's). Turbidity never enters: the picture is the same at 5 m
 //! and at 35 m visibility.
 
 use std::borrow::Cow;
@@ -197,8 +198,8 @@ impl SonarFeed {
     }
 
     /// Pings only while someone looks (the HUD's fan shown, a stream fed):
-    /// a ping costs a few milliseconds of the sim's thread, and nothing
-    /// else reads the picture. The range and gain stay as set.
+    /// a ping costs a few milliseconds of the sim's thread (or its
+    /// worker's), and nothing else reads the picture. The range and gain stay as set.
     pub fn set_active(&mut self, active: bool) {
         self.active = active;
     }
