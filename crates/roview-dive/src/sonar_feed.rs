@@ -2,8 +2,8 @@
 //! structure the sim holds as an acoustic scene (materials from what each
 //! collider is), pinged at the sonar's rate in sim steps from the
 //! vehicle's mount, on the caller's thread or on a worker of its own
-//! (`sonar_worker`, the game's). Turbidity never enters: the picture is the same at 5 m
-//! and at 35 m visibility.
+//! (`sonar_worker`, the game's). Turbidity never enters: the picture is
+//! the same at 5 m and at 35 m visibility.
 
 use std::borrow::Cow;
 use std::sync::Arc;
