@@ -138,7 +138,19 @@ fn the_menu_and_a_dive_start_render_and_quit_cleanly() {
         .unwrap()
         .lines()
         .count();
-    assert!(rows > 240, "the dive replayed only {rows} rows");
+    // Every step the game flew, and no other: a header and a row a step
+    // (how many fit in the 8 s depends on the machine's load, not the
+    // game).
+    let flown: serde_json::Value = serde_json::from_str(&results).unwrap();
+    let steps = flown["steps"]
+        .as_u64()
+        .expect("results.json has the steps flown");
+    assert!(steps > 0, "the dive flew no step: {results}");
+    assert_eq!(
+        rows as u64,
+        steps + 1,
+        "the replay's rows against the dive's steps"
+    );
 
     let (mw, mh, menu) = read_png(&menu_png);
     let (dw, dh, dive) = read_png(&dive_png);
