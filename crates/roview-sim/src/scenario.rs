@@ -385,7 +385,7 @@ impl Scenario {
         file: &str,
         library: Option<&VesselLibrary>,
     ) -> Result<Self, ScenarioError> {
-        let src = TomlSource { file, text };
+        let src = &TomlSource { file, text };
         if text.len() as u64 > MAX_SCENARIO_BYTES {
             return Err(src.error_at(
                 0,
@@ -397,311 +397,28 @@ impl Scenario {
         // than blamed on the key above them.
         roview_vessel::text_of(text.as_bytes().to_vec(), file)?;
         let raw: RawScenario = toml::from_str(text).map_err(|e| src.parse_error(&e))?;
-
-        let d = *raw.duration_s.get_ref();
-        if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) {
-            return Err(src.error(
-                &raw.duration_s,
-                format!("duration_s must be positive and at most {MAX_DURATION_S} s, got {d}"),
-            ));
-        }
-        let duration_s = d;
-        let seed = match &raw.seed {
-            None => 0,
-            Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
-            Some(s) => return Err(src.error(s, "seed must be a non-negative integer")),
-        };
-        let step_hz = match &raw.step_hz {
-            None => DEFAULT_STEP_HZ,
-            Some(v) => finite_in(&src, v, STEP_HZ_RANGE.0, STEP_HZ_RANGE.1, "step_hz")?,
-        };
-        let steps = (duration_s * step_hz).round() as u64;
-        if steps > MAX_STEPS {
-            return Err(src.error(
-                &raw.duration_s,
-                format!(
-                    "duration_s × step_hz is {steps} steps, over the {MAX_STEPS} a run may take (10 h at 240 Hz)"
-                ),
-            ));
-        }
-        if let Some(entry) = raw.input.get(MAX_INPUTS) {
-            return Err(src.error(
-                &entry.t_s,
-                format!("a scenario has at most {MAX_INPUTS} [[input]] entries"),
-            ));
-        }
-        if let Some(o) = raw.obstacle.get(MAX_OBSTACLES) {
-            return Err(src.error(
-                &o.kind,
-                format!("a scenario has at most {MAX_OBSTACLES} [[obstacle]] entries"),
-            ));
-        }
-
+        // Section by section, in the order their errors are reported.
+        let (duration_s, seed, step_hz) = parse_run(src, &raw)?;
         let seabed_depth_m = match raw.scene.as_ref().and_then(|s| s.seabed_depth_m.as_ref()) {
             None => 20.0,
-            Some(v) => finite_in(&src, v, 1.0, 1000.0, "seabed_depth_m")?,
+            Some(v) => finite_in(src, v, 1.0, 1000.0, "seabed_depth_m")?,
         };
-
-        let harbour = match &raw.vessel {
-            None => None,
-            Some(name) => {
-                if let Some(d) = raw.scene.as_ref().and_then(|s| s.seabed_depth_m.as_ref()) {
-                    return Err(src.error(d, "seabed_depth_m does not apply with a vessel: the harbour has its own seabed"));
-                }
-                let discovered;
-                let library = match library {
-                    Some(l) => l,
-                    None => {
-                        discovered = VesselLibrary::discover();
-                        &discovered
-                    }
-                };
-                let vessel = match library.build(name.get_ref()) {
-                    None => {
-                        return Err(src.error(
-                            name,
-                            format!(
-                                "unknown vessel {}; installed: {}",
-                                shorten(name.get_ref(), 64),
-                                library.names().join(", ")
-                            ),
-                        ));
-                    }
-                    Some(Err(e)) => {
-                        return Err(src.error(name, format!("the vessel file is invalid: {e}")));
-                    }
-                    Some(Ok(v)) => v,
-                };
-                Some(Harbour::new(vessel))
-            }
-        };
+        let harbour = parse_harbour(src, &raw, library)?;
         let seabed_depth_m = match &harbour {
             Some(h) => h.berth_depth_m as f64,
             None => seabed_depth_m,
         };
-
-        let mut start = StartPose {
-            position_m: [0.0, -5.0, 0.0],
-            heading_deg: 0.0,
-        };
-        if let Some(h) = &harbour {
-            start.position_m = h.deployment_point_m.as_dvec3().to_array();
-            start.heading_deg = h.deployment_heading_deg;
-        }
-        if let Some(s) = &raw.start {
-            if let Some(p) = &s.position_m {
-                let v = *p.get_ref();
-                if v.iter().any(|x| !x.is_finite()) {
-                    return Err(src.error(p, "position_m must be finite"));
-                }
-                if v[1] <= -seabed_depth_m {
-                    return Err(src.error(
-                        p,
-                        format!(
-                            "start y = {} m is below the seabed at -{seabed_depth_m} m",
-                            v[1]
-                        ),
-                    ));
-                }
-                if v[0].abs() > 500.0 || v[2].abs() > 500.0 || v[1] > 50.0 {
-                    return Err(src.error(
-                        p,
-                        "start must lie within 500 m of the origin and below 50 m",
-                    ));
-                }
-                start.position_m = v;
-            }
-            if let Some(h) = &s.heading_deg {
-                start.heading_deg = finite_in(&src, h, -360.0, 360.0, "heading_deg")?;
-            }
-        }
-
-        let mut ocean = OceanSettings {
-            preset: SeaPreset::Inspection,
-            current_kn: 0.0,
-            current_toward_deg: 0.0,
-        };
-        if let Some(o) = &raw.ocean {
-            if let Some(p) = &o.preset {
-                ocean.preset = SeaPreset::from_name(p.get_ref()).ok_or_else(|| {
-                    let names: Vec<_> = SeaPreset::ALL.iter().map(|p| p.name()).collect();
-                    src.error(
-                        p,
-                        format!(
-                            "unknown preset {:?}, expected one of {}",
-                            p.get_ref(),
-                            names.join(", ")
-                        ),
-                    )
-                })?;
-            }
-            if let Some(c) = &o.current_kn {
-                ocean.current_kn = finite_in(&src, c, 0.0, 5.0, "current_kn")?;
-            }
-            if let Some(d) = &o.current_toward_deg {
-                ocean.current_toward_deg = finite_in(&src, d, -360.0, 360.0, "current_toward_deg")?;
-            }
-        }
-
-        let mut vehicle_profile = "roview".to_string();
-        if let Some(p) = raw.vehicle.as_ref().and_then(|v| v.profile.as_ref()) {
-            if VehicleParameters::by_name(p.get_ref()).is_none() {
-                return Err(src.error(
-                    p,
-                    format!(
-                        "unknown profile {:?}, expected one of {}",
-                        p.get_ref(),
-                        VehicleParameters::PROFILE_NAMES.join(", ")
-                    ),
-                ));
-            }
-            vehicle_profile = p.get_ref().clone();
-        }
-
-        let autopilot = match raw.mission.as_ref().and_then(|m| m.autopilot.as_ref()) {
-            Some(a) if *a.get_ref() && raw.vessel.is_none() => {
-                return Err(src.error(
-                    a,
-                    "autopilot surveys a vessel: name one with `vessel = \"...\"`",
-                ));
-            }
-            Some(a) if *a.get_ref() && !raw.input.is_empty() => {
-                return Err(src.error(
-                    a,
-                    "autopilot flies the whole dive: remove the [[input]] entries, or set autopilot = false",
-                ));
-            }
-            Some(a) => *a.get_ref(),
-            None => false,
-        };
-        let mut inputs = Vec::with_capacity(raw.input.len());
-        let mut last_t = 0.0;
-        let mut lamps = Lamps::lit(raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true));
-        for entry in &raw.input {
-            lamps = entry.lights.map_or(lamps, Lamps::lit);
-            let t_s = finite_in(&src, &entry.t_s, 0.0, 86_400.0, "t_s")?;
-            if t_s < last_t {
-                return Err(src.error(
-                    &entry.t_s,
-                    format!("t_s {t_s} is before the previous input at {last_t}"),
-                ));
-            }
-            last_t = t_s;
-            let stick = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, ScenarioError> {
-                match v {
-                    None => Ok(0.0),
-                    Some(s) => finite_in(&src, s, -1.0, 1.0, &format!("stick {name}")),
-                }
-            };
-            let sticks = Sticks {
-                surge: stick(&entry.surge, "surge")?,
-                sway: stick(&entry.sway, "sway")?,
-                heave: stick(&entry.heave, "heave")?,
-                yaw: stick(&entry.yaw, "yaw")?,
-            };
-            let thrust_n = match &entry.thrust_n {
-                None => None,
-                Some(t) if t.get_ref().iter().all(|x| x.is_finite() && x.abs() < 1e4) => {
-                    Some(*t.get_ref())
-                }
-                Some(t) => {
-                    return Err(src.error(t, "thrust_n must be six finite values under 10 kN"));
-                }
-            };
-            let reel = entry.reel.unwrap_or_default();
-            let camera_tilt_deg = match &entry.camera_tilt_deg {
-                None => 0.0,
-                Some(v) => finite_in(&src, v, -45.0, 45.0, "camera_tilt_deg")?,
-            };
-            inputs.push(InputPoint {
-                t_s,
-                sticks,
-                thrust_n,
-                reel,
-                capture: entry.capture.unwrap_or(false),
-                camera_tilt_deg,
-                heading_hold: entry.heading_hold.unwrap_or(true),
-                depth_hold: entry.depth_hold.unwrap_or(false),
-                lamps,
-            });
-        }
-
-        let start_point = DVec3::from_array(start.position_m);
-        let tether = match &raw.tether {
-            None => None,
-            Some(t) if t.enabled.as_ref().is_some_and(|e| !*e.get_ref()) => None,
-            Some(t) => {
-                let defaults = TetherParameters::default();
-                let capacity_m = match &t.capacity_m {
-                    None => defaults.capacity_m,
-                    Some(v) => finite_in(&src, v, 2.0, 1000.0, "capacity_m")?,
-                };
-                let deployed_m = match &t.deployed_m {
-                    None => defaults.deployed_m.min(capacity_m),
-                    Some(v) => finite_in(
-                        &src,
-                        v,
-                        defaults.min_length_m,
-                        capacity_m,
-                        "deployed_m (at most capacity_m)",
-                    )?,
-                };
-                let anchor_m = match &t.anchor_m {
-                    None => match &harbour {
-                        Some(h) => h.tether_anchor_m.as_dvec3().to_array(),
-                        None => [start.position_m[0], 0.0, start.position_m[2]],
-                    },
-                    Some(a) => {
-                        let v = *a.get_ref();
-                        if v.iter().any(|x| !x.is_finite()) || v[1] <= -seabed_depth_m {
-                            return Err(
-                                src.error(a, "anchor_m must be finite and above the seabed")
-                            );
-                        }
-                        v
-                    }
-                };
-                let reach = DVec3::from_array(anchor_m).distance(start_point);
-                if reach > capacity_m {
-                    let at = t.anchor_m.as_ref().map_or(0, |a| a.span().start);
-                    return Err(src.error_at(
-                        at,
-                        Some("tether.anchor_m"),
-                        format!("the start is {reach:.1} m from the anchor, beyond the {capacity_m} m reel"),
-                    ));
-                }
-                Some(TetherSettings {
-                    deployed_m,
-                    capacity_m,
-                    anchor_m,
-                })
-            }
-        };
-
-        let faults = parse_faults(&src, &raw.fault, duration_s)?;
-        let drill = match &raw.drill {
-            None => None,
-            Some(table) => Some(parse_table::<DrillSpec>(
-                &src,
-                table,
-                "[drill]",
-                DrillSpec::validate,
-            )?),
-        };
-        if let Some(extra) = raw.assessment.get(MAX_ASSESSMENTS) {
-            return Err(src.error(
-                extra,
-                format!("a scenario has at most {MAX_ASSESSMENTS} [[assessment]] entries"),
-            ));
-        }
-        let assessment = raw
-            .assessment
-            .iter()
-            .map(|t| parse_table::<Threshold>(&src, t, "[[assessment]]", Threshold::validate))
-            .collect::<Result<Vec<_>, _>>()?;
+        let start = parse_start(src, &raw, harbour.as_ref(), seabed_depth_m)?;
+        let ocean = parse_ocean(src, &raw)?;
+        let vehicle_profile = parse_vehicle_profile(src, &raw)?;
+        let autopilot = parse_autopilot(src, &raw)?;
+        let inputs = parse_inputs(src, &raw)?;
+        let tether = parse_tether(src, &raw, harbour.as_ref(), &start, seabed_depth_m)?;
+        let faults = parse_faults(src, &raw.fault, duration_s)?;
+        let (drill, assessment) = parse_assessment(src, &raw)?;
         let mut obstacles = Vec::with_capacity(raw.obstacle.len());
         for o in &raw.obstacle {
-            obstacles.push(parse_obstacle(&src, o, seabed_depth_m)?);
+            obstacles.push(parse_obstacle(src, o, seabed_depth_m)?);
         }
 
         let scenario = Self {
@@ -721,29 +438,14 @@ impl Scenario {
             vessel: harbour.as_ref().map(|h| h.vessel.description.clone()),
             visibility_m: match &raw.visibility_m {
                 None => 15.0,
-                Some(v) => finite_in(&src, v, 5.0, 35.0, "visibility_m")?,
+                Some(v) => finite_in(src, v, 5.0, 35.0, "visibility_m")?,
             },
             fouling_lof: match &raw.fouling_lof {
                 None => 2,
                 Some(l) if (0..=5).contains(l.get_ref()) => *l.get_ref() as u8,
                 Some(l) => return Err(src.error(l, "fouling_lof must be a Level of Fouling 0..=5")),
             },
-            render: RenderSettings {
-                lights: raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true),
-                snow: raw.render.as_ref().and_then(|r| r.snow).unwrap_or(true),
-                post: raw.render.as_ref().and_then(|r| r.post).unwrap_or(true),
-                shadows: raw.render.as_ref().and_then(|r| r.shadows).unwrap_or(true),
-                quality: raw
-                    .render
-                    .as_ref()
-                    .and_then(|r| r.quality)
-                    .unwrap_or_default(),
-                auto_exposure: raw
-                    .render
-                    .as_ref()
-                    .and_then(|r| r.auto_exposure)
-                    .unwrap_or(true),
-            },
+            render: render_settings(&raw),
             mission: MissionSettings {
                 strict: raw.mission.as_ref().and_then(|m| m.strict).unwrap_or(false),
                 autopilot,
@@ -756,7 +458,7 @@ impl Scenario {
         config
             .validate_values()
             .and_then(|()| config.validate_placement(harbour.as_ref()))
-            .map_err(|e| locate(&src, &raw, e))?;
+            .map_err(|e| locate(src, &raw, e))?;
         Ok(scenario)
     }
 
@@ -899,6 +601,373 @@ impl Scenario {
             obstacles: self.obstacles.clone(),
             vessel: self.vessel.clone(),
         }
+    }
+}
+
+/// The run's length: `duration_s`, `seed` and `step_hz`, with the steps
+/// and the entries' counts within their bounds.
+fn parse_run(src: &TomlSource, raw: &RawScenario) -> Result<(f64, u64, f64), ScenarioError> {
+    let d = *raw.duration_s.get_ref();
+    if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) {
+        return Err(src.error(
+            &raw.duration_s,
+            format!("duration_s must be positive and at most {MAX_DURATION_S} s, got {d}"),
+        ));
+    }
+    let seed = match &raw.seed {
+        None => 0,
+        Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
+        Some(s) => return Err(src.error(s, "seed must be a non-negative integer")),
+    };
+    let step_hz = match &raw.step_hz {
+        None => DEFAULT_STEP_HZ,
+        Some(v) => finite_in(src, v, STEP_HZ_RANGE.0, STEP_HZ_RANGE.1, "step_hz")?,
+    };
+    let steps = (d * step_hz).round() as u64;
+    if steps > MAX_STEPS {
+        return Err(src.error(
+            &raw.duration_s,
+            format!(
+                "duration_s × step_hz is {steps} steps, over the {MAX_STEPS} a run may take (10 h at 240 Hz)"
+            ),
+        ));
+    }
+    if let Some(entry) = raw.input.get(MAX_INPUTS) {
+        return Err(src.error(
+            &entry.t_s,
+            format!("a scenario has at most {MAX_INPUTS} [[input]] entries"),
+        ));
+    }
+    if let Some(o) = raw.obstacle.get(MAX_OBSTACLES) {
+        return Err(src.error(
+            &o.kind,
+            format!("a scenario has at most {MAX_OBSTACLES} [[obstacle]] entries"),
+        ));
+    }
+    Ok((d, seed, step_hz))
+}
+
+/// The named vessel's harbour, looked up in `library` (or the installed
+/// vessels); none in open water.
+fn parse_harbour(
+    src: &TomlSource,
+    raw: &RawScenario,
+    library: Option<&VesselLibrary>,
+) -> Result<Option<Harbour>, ScenarioError> {
+    Ok(match &raw.vessel {
+        None => None,
+        Some(name) => {
+            if let Some(d) = raw.scene.as_ref().and_then(|s| s.seabed_depth_m.as_ref()) {
+                return Err(src.error(
+                    d,
+                    "seabed_depth_m does not apply with a vessel: the harbour has its own seabed",
+                ));
+            }
+            let discovered;
+            let library = match library {
+                Some(l) => l,
+                None => {
+                    discovered = VesselLibrary::discover();
+                    &discovered
+                }
+            };
+            let vessel = match library.build(name.get_ref()) {
+                None => {
+                    return Err(src.error(
+                        name,
+                        format!(
+                            "unknown vessel {}; installed: {}",
+                            shorten(name.get_ref(), 64),
+                            library.names().join(", ")
+                        ),
+                    ));
+                }
+                Some(Err(e)) => {
+                    return Err(src.error(name, format!("the vessel file is invalid: {e}")));
+                }
+                Some(Ok(v)) => v,
+            };
+            Some(Harbour::new(vessel))
+        }
+    })
+}
+
+/// Where the dive starts: the harbour's deployment point, or the
+/// scenario's `[start]`, above the seabed.
+fn parse_start(
+    src: &TomlSource,
+    raw: &RawScenario,
+    harbour: Option<&Harbour>,
+    seabed_depth_m: f64,
+) -> Result<StartPose, ScenarioError> {
+    let mut start = StartPose {
+        position_m: [0.0, -5.0, 0.0],
+        heading_deg: 0.0,
+    };
+    if let Some(h) = harbour {
+        start.position_m = h.deployment_point_m.as_dvec3().to_array();
+        start.heading_deg = h.deployment_heading_deg;
+    }
+    if let Some(s) = &raw.start {
+        if let Some(p) = &s.position_m {
+            let v = *p.get_ref();
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(src.error(p, "position_m must be finite"));
+            }
+            if v[1] <= -seabed_depth_m {
+                return Err(src.error(
+                    p,
+                    format!(
+                        "start y = {} m is below the seabed at -{seabed_depth_m} m",
+                        v[1]
+                    ),
+                ));
+            }
+            if v[0].abs() > 500.0 || v[2].abs() > 500.0 || v[1] > 50.0 {
+                return Err(src.error(
+                    p,
+                    "start must lie within 500 m of the origin and below 50 m",
+                ));
+            }
+            start.position_m = v;
+        }
+        if let Some(h) = &s.heading_deg {
+            start.heading_deg = finite_in(src, h, -360.0, 360.0, "heading_deg")?;
+        }
+    }
+    Ok(start)
+}
+
+/// The sea preset and the current.
+fn parse_ocean(src: &TomlSource, raw: &RawScenario) -> Result<OceanSettings, ScenarioError> {
+    let mut ocean = OceanSettings {
+        preset: SeaPreset::Inspection,
+        current_kn: 0.0,
+        current_toward_deg: 0.0,
+    };
+    if let Some(o) = &raw.ocean {
+        if let Some(p) = &o.preset {
+            ocean.preset = SeaPreset::from_name(p.get_ref()).ok_or_else(|| {
+                let names: Vec<_> = SeaPreset::ALL.iter().map(|p| p.name()).collect();
+                src.error(
+                    p,
+                    format!(
+                        "unknown preset {:?}, expected one of {}",
+                        p.get_ref(),
+                        names.join(", ")
+                    ),
+                )
+            })?;
+        }
+        if let Some(c) = &o.current_kn {
+            ocean.current_kn = finite_in(src, c, 0.0, 5.0, "current_kn")?;
+        }
+        if let Some(d) = &o.current_toward_deg {
+            ocean.current_toward_deg = finite_in(src, d, -360.0, 360.0, "current_toward_deg")?;
+        }
+    }
+    Ok(ocean)
+}
+
+/// The vehicle profile's name, one the marine crate knows.
+fn parse_vehicle_profile(src: &TomlSource, raw: &RawScenario) -> Result<String, ScenarioError> {
+    let mut vehicle_profile = "roview".to_string();
+    if let Some(p) = raw.vehicle.as_ref().and_then(|v| v.profile.as_ref()) {
+        if VehicleParameters::by_name(p.get_ref()).is_none() {
+            return Err(src.error(
+                p,
+                format!(
+                    "unknown profile {:?}, expected one of {}",
+                    p.get_ref(),
+                    VehicleParameters::PROFILE_NAMES.join(", ")
+                ),
+            ));
+        }
+        vehicle_profile = p.get_ref().clone();
+    }
+    Ok(vehicle_profile)
+}
+
+/// Whether the survey autopilot flies the dive: only round a vessel,
+/// and only with no `[[input]]` of the pilot's.
+fn parse_autopilot(src: &TomlSource, raw: &RawScenario) -> Result<bool, ScenarioError> {
+    Ok(
+        match raw.mission.as_ref().and_then(|m| m.autopilot.as_ref()) {
+            Some(a) if *a.get_ref() && raw.vessel.is_none() => {
+                return Err(src.error(
+                    a,
+                    "autopilot surveys a vessel: name one with `vessel = \"...\"`",
+                ));
+            }
+            Some(a) if *a.get_ref() && !raw.input.is_empty() => {
+                return Err(src.error(
+                a,
+                "autopilot flies the whole dive: remove the [[input]] entries, or set autopilot = false",
+            ));
+            }
+            Some(a) => *a.get_ref(),
+            None => false,
+        },
+    )
+}
+
+/// The `[[input]]` schedule, in time order, each axis within its bounds;
+/// the lamps carried from one entry to the next.
+fn parse_inputs(src: &TomlSource, raw: &RawScenario) -> Result<Vec<InputPoint>, ScenarioError> {
+    let mut inputs = Vec::with_capacity(raw.input.len());
+    let mut last_t = 0.0;
+    let mut lamps = Lamps::lit(raw.render.as_ref().and_then(|r| r.lights).unwrap_or(true));
+    for entry in &raw.input {
+        lamps = entry.lights.map_or(lamps, Lamps::lit);
+        let t_s = finite_in(src, &entry.t_s, 0.0, 86_400.0, "t_s")?;
+        if t_s < last_t {
+            return Err(src.error(
+                &entry.t_s,
+                format!("t_s {t_s} is before the previous input at {last_t}"),
+            ));
+        }
+        last_t = t_s;
+        let stick = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, ScenarioError> {
+            match v {
+                None => Ok(0.0),
+                Some(s) => finite_in(src, s, -1.0, 1.0, &format!("stick {name}")),
+            }
+        };
+        let sticks = Sticks {
+            surge: stick(&entry.surge, "surge")?,
+            sway: stick(&entry.sway, "sway")?,
+            heave: stick(&entry.heave, "heave")?,
+            yaw: stick(&entry.yaw, "yaw")?,
+        };
+        let thrust_n = match &entry.thrust_n {
+            None => None,
+            Some(t) if t.get_ref().iter().all(|x| x.is_finite() && x.abs() < 1e4) => {
+                Some(*t.get_ref())
+            }
+            Some(t) => {
+                return Err(src.error(t, "thrust_n must be six finite values under 10 kN"));
+            }
+        };
+        let reel = entry.reel.unwrap_or_default();
+        let camera_tilt_deg = match &entry.camera_tilt_deg {
+            None => 0.0,
+            Some(v) => finite_in(src, v, -45.0, 45.0, "camera_tilt_deg")?,
+        };
+        inputs.push(InputPoint {
+            t_s,
+            sticks,
+            thrust_n,
+            reel,
+            capture: entry.capture.unwrap_or(false),
+            camera_tilt_deg,
+            heading_hold: entry.heading_hold.unwrap_or(true),
+            depth_hold: entry.depth_hold.unwrap_or(false),
+            lamps,
+        });
+    }
+    Ok(inputs)
+}
+
+/// The umbilical, when the scenario has one enabled: the reel, what is
+/// paid out, and its anchor within the reel's reach of the start.
+fn parse_tether(
+    src: &TomlSource,
+    raw: &RawScenario,
+    harbour: Option<&Harbour>,
+    start: &StartPose,
+    seabed_depth_m: f64,
+) -> Result<Option<TetherSettings>, ScenarioError> {
+    let start_point = DVec3::from_array(start.position_m);
+    Ok(match &raw.tether {
+        None => None,
+        Some(t) if t.enabled.as_ref().is_some_and(|e| !*e.get_ref()) => None,
+        Some(t) => {
+            let defaults = TetherParameters::default();
+            let capacity_m = match &t.capacity_m {
+                None => defaults.capacity_m,
+                Some(v) => finite_in(src, v, 2.0, 1000.0, "capacity_m")?,
+            };
+            let deployed_m = match &t.deployed_m {
+                None => defaults.deployed_m.min(capacity_m),
+                Some(v) => finite_in(
+                    src,
+                    v,
+                    defaults.min_length_m,
+                    capacity_m,
+                    "deployed_m (at most capacity_m)",
+                )?,
+            };
+            let anchor_m = match &t.anchor_m {
+                None => match harbour {
+                    Some(h) => h.tether_anchor_m.as_dvec3().to_array(),
+                    None => [start.position_m[0], 0.0, start.position_m[2]],
+                },
+                Some(a) => {
+                    let v = *a.get_ref();
+                    if v.iter().any(|x| !x.is_finite()) || v[1] <= -seabed_depth_m {
+                        return Err(src.error(a, "anchor_m must be finite and above the seabed"));
+                    }
+                    v
+                }
+            };
+            let reach = DVec3::from_array(anchor_m).distance(start_point);
+            if reach > capacity_m {
+                let at = t.anchor_m.as_ref().map_or(0, |a| a.span().start);
+                return Err(src.error_at(
+                    at,
+                    Some("tether.anchor_m"),
+                    format!(
+                        "the start is {reach:.1} m from the anchor, beyond the {capacity_m} m reel"
+                    ),
+                ));
+            }
+            Some(TetherSettings {
+                deployed_m,
+                capacity_m,
+                anchor_m,
+            })
+        }
+    })
+}
+
+/// The drill's description and its marks, at most `MAX_ASSESSMENTS`.
+fn parse_assessment(
+    src: &TomlSource,
+    raw: &RawScenario,
+) -> Result<(Option<DrillSpec>, Vec<Threshold>), ScenarioError> {
+    let drill = match &raw.drill {
+        None => None,
+        Some(table) => Some(parse_table::<DrillSpec>(
+            src,
+            table,
+            "[drill]",
+            DrillSpec::validate,
+        )?),
+    };
+    if let Some(extra) = raw.assessment.get(MAX_ASSESSMENTS) {
+        return Err(src.error(
+            extra,
+            format!("a scenario has at most {MAX_ASSESSMENTS} [[assessment]] entries"),
+        ));
+    }
+    let assessment = raw
+        .assessment
+        .iter()
+        .map(|t| parse_table::<Threshold>(src, t, "[[assessment]]", Threshold::validate))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((drill, assessment))
+}
+
+/// The `[render]` section, each switch on unless it says off.
+fn render_settings(raw: &RawScenario) -> RenderSettings {
+    let r = raw.render.as_ref();
+    RenderSettings {
+        lights: r.and_then(|r| r.lights).unwrap_or(true),
+        snow: r.and_then(|r| r.snow).unwrap_or(true),
+        post: r.and_then(|r| r.post).unwrap_or(true),
+        shadows: r.and_then(|r| r.shadows).unwrap_or(true),
+        quality: r.and_then(|r| r.quality).unwrap_or_default(),
+        auto_exposure: r.and_then(|r| r.auto_exposure).unwrap_or(true),
     }
 }
 
