@@ -130,6 +130,23 @@ pub struct Sim {
     impact_mps: Option<f64>,
 }
 
+/// The water round the vehicle at the start of a step.
+struct Surroundings {
+    /// The frame's top's depth, m (negative: out of the water).
+    top_depth_m: f64,
+    /// How much of the frame is under water, 0..1.
+    submerged_fraction: f64,
+    /// The water's velocity (current and swell orbits), body frame, m/s.
+    water_mps: Vector3<f64>,
+    /// The swell's orbital acceleration, body frame, m/s² (0 out of the
+    /// water).
+    water_mps2: Vector3<f64>,
+    /// How fast the surface above rises, m/s, where the frame breaches
+    /// it (evaluated only then: the Gerstner surface is found under a
+    /// point by iteration).
+    breaching_surface_vy_mps: Option<f64>,
+}
+
 /// The scenario's ocean with a gust's current added: both currents share
 /// one profile with depth and the bed's layer, so their sum is one current
 /// of the summed surface velocity.
@@ -378,157 +395,37 @@ impl Sim {
         let t_s = self.time_s();
         let dt = self.dt_s;
         let state = self.vehicle_state();
-        let (phi, theta, psi) = state.euler_rad();
-        let body_from_world = state.world_from_body.conjugate();
         let faults = command.faults;
         let gusted = faults
             .current
             .filter(|g| t_s < g.until_s)
             .map(|g| with_gust(&self.config.ocean, &g));
-        let ocean = gusted.as_ref().unwrap_or(&self.config.ocean);
-        let half_h = self.config.vehicle.size_m.z * 0.5;
-
-        let depth_m = ocean.depth_below_surface_m(state.position_m, t_s);
-        let top_depth_m = depth_m - half_h;
-        let fraction = self.submerged_fraction(&state);
-        let bed = match &self.harbour {
-            Some(h) => Bed::Harbour(h),
-            None => Bed::Flat {
-                depth_m: self.config.seabed_depth_m,
-            },
-        };
-        let p = state.position_m;
-        let above_bed_m = p.y - bed.height_m(p.x, p.z);
-        let water_body = body_from_world * ocean.water_velocity_above_bed_mps(p, t_s, above_bed_m);
-        let water = Vector3::new(water_body.x, water_body.y, water_body.z);
-        let accel_body = if depth_m > 0.0 {
-            body_from_world * ocean.swell.orbital_acceleration_mps2(p, t_s)
-        } else {
-            DVec3::ZERO
-        };
-        let mut nu_r = state.nu;
-        for i in 0..3 {
-            nu_r[i] -= water[i];
-        }
-
-        let mut input = ModelInput {
-            nu: state.nu,
-            water_velocity_mps: water,
-            water_acceleration_mps2: Vector3::new(accel_body.x, accel_body.y, accel_body.z),
-            phi_rad: phi,
-            theta_rad: theta,
-            tau: Vector6::zeros(),
-            submerged_fraction: fraction,
-        };
-        let tau_c = match command.thrust_n {
-            Some(t) => Vector6::from_column_slice(&t),
-            None => {
-                // The autopilot holds the compass's heading and the
-                // pressure sensor's depth, drift and all.
-                let observation = PilotObservation {
-                    nu_r,
-                    top_depth_m,
-                    heading_rad: psi + faults.compass_error_rad(t_s),
-                    depth_m: faults.sensed_depth_m(-state.position_m.y, t_s),
-                };
-                self.pilot.step(
-                    &command.sticks,
-                    (command.yaw_mode, command.heave_mode),
-                    &observation,
-                    &self.config.vehicle,
-                    dt,
-                )
-            }
-        };
-        input.tau = self.actuator.step(&tau_c, dt);
-        self.check_finite(input.tau.as_slice(), "thrust")?;
-        // A sound vehicle delivers the actuator's wrench as it is (B B⁺ τ
-        // = τ over the whole envelope, tested in roview-marine; taking it
-        // as is keeps sound runs bit for bit what they were); faulty
-        // thrusters deliver their share of what the allocation asks.
-        if faults.thrusters_sound() {
-            self.thrust_n = self.allocation.allocate(&input.tau);
-        } else {
-            let (f, tau) = self.allocation.deliver(&input.tau, &faults.health());
-            self.thrust_n = f;
-            input.tau = tau;
-        }
-        self.delivered_tau = input.tau;
-        // Surge and sway thrust act on the thrusters' line, below the body
-        // origin (open-loop wrenches are given about the origin already).
-        if command.thrust_n.is_none() {
-            let (k, m) = self
-                .config
-                .vehicle
-                .horizontal_thrust_moments(input.tau[0], input.tau[1]);
-            input.tau[3] += k;
-            input.tau[4] += m;
-        }
-        // The cable's pull (last step's tension at the vehicle) acts at the
-        // vehicle origin, so it adds a force and no moment.
-        let load = body_from_world * self.tether_load_world_n;
-        for (i, f) in [load.x, load.y, load.z].into_iter().enumerate() {
-            input.tau[i] += f;
-        }
+        let env = self.surroundings(&state, gusted.as_ref().unwrap_or(&self.config.ocean), t_s);
+        let tau_c = self.commanded_wrench(command, &state, &env, t_s);
+        let input = self.delivered_input(command, &state, &env, &tau_c)?;
         // All six degrees of freedom are free: roll and pitch stay near
         // level by the restoring moment of the CG under the CB, not by
         // locked axes, so the frame rocks in a swell and pitches under
         // thrust as the class does.
         let nu_dot = self.model.acceleration(&input);
         self.check_finite(nu_dot.as_slice(), "acceleration")?;
-
-        // Semi-implicit Euler: the new velocity moves the pose this step.
-        let mut nu_new = state.nu + nu_dot * dt;
-        // The final safety clamp on the velocity through the water acts
-        // only where the pilot law flies: in the water. A vehicle falling
-        // through the air, or driven by open-loop thrust for a model
-        // study, moves as the model says.
-        if command.thrust_n.is_none() && fraction >= 0.5 {
-            let mut nu_r_new = nu_new;
-            for i in 0..3 {
-                nu_r_new[i] -= water[i];
-            }
-            let clamped = self.pilot.clamp_velocity(&nu_r_new);
-            for i in 0..6 {
-                nu_new[i] += clamped[i] - nu_r_new[i];
-            }
-        }
-
-        // ν̇ is the body-frame rate, which already carries the transport
-        // term −ω × v inside C_RB. The world velocity rapier holds rotates
-        // with nothing, so it advances by R (ν̇ + ω × v) dt: converting
-        // ν_new alone would apply the frame's rotation twice.
-        let world_from_body = state.world_from_body;
-        let v_body = DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
-        let omega_body = DVec3::new(state.nu[3], state.nu[4], state.nu[5]);
-        let transport = omega_body.cross(v_body) * dt;
-        let mut v_world =
-            world_from_body * (DVec3::new(nu_new[0], nu_new[1], nu_new[2]) + transport);
-        // Surface-breach constraint: once the frame's top reaches the
-        // surface it may not rise faster than the surface itself.
-        if top_depth_m <= 0.0 && fraction > 0.0 {
-            let p = state.position_m;
-            let surface_vy = ocean.surface_vertical_velocity_mps(p.x, p.z, t_s);
-            if v_world.y > surface_vy {
-                v_world.y = surface_vy;
-            }
-        }
-        // The angular velocity needs no transport term: d(R ω)/dt = R ω̇.
-        let w_world = world_from_body * DVec3::new(nu_new[3], nu_new[4], nu_new[5]);
-        self.check_finite(
-            &[
-                v_world.x, v_world.y, v_world.z, w_world.x, w_world.y, w_world.z,
-            ],
-            "velocity",
-        )?;
+        let (mut v_world, w_world) = self.next_velocity(command, &state, &env, &nu_dot)?;
 
         // The tether runs after the pilot step: it constrains the
         // post-thrust velocity at the reach limit, then follows the vehicle.
         if let Some(tether) = &mut self.tether {
+            let ocean = gusted.as_ref().unwrap_or(&self.config.ocean);
+            let bed = match &self.harbour {
+                Some(h) => Bed::Harbour(h),
+                None => Bed::Flat {
+                    depth_m: self.config.seabed_depth_m,
+                },
+            };
             // The reach limit stops the vehicle along the cable: its
             // resistance is the effective mass (rigid body and added mass)
             // in that direction, which differs between surge and heave.
             let m = self.config.vehicle.effective_mass();
+            let body_from_world = state.world_from_body.conjugate();
             let mass_along = |world_dir: DVec3| {
                 let d = body_from_world * world_dir;
                 m[0] * d.x * d.x + m[1] * d.y * d.y + m[2] * d.z * d.z
@@ -561,12 +458,190 @@ impl Sim {
         };
         self.faults = faults;
         self.step_index += 1;
-        self.last_submerged_fraction = fraction;
+        self.last_submerged_fraction = env.submerged_fraction;
 
         let after = self.vehicle_state();
         let p = after.position_m;
         self.check_finite(&[p.x, p.y, p.z], "pose")?;
         Ok(self.telemetry_of(&after))
+    }
+
+    /// The water round the vehicle this step: how deep it is, how much of
+    /// it is under, and the water's velocity (current and swell orbits)
+    /// and acceleration in the body frame.
+    fn surroundings(&self, state: &VehicleState, ocean: &Ocean, t_s: f64) -> Surroundings {
+        let body_from_world = state.world_from_body.conjugate();
+        let half_h = self.config.vehicle.size_m.z * 0.5;
+        let depth_m = ocean.depth_below_surface_m(state.position_m, t_s);
+        let bed = match &self.harbour {
+            Some(h) => Bed::Harbour(h),
+            None => Bed::Flat {
+                depth_m: self.config.seabed_depth_m,
+            },
+        };
+        let p = state.position_m;
+        let above_bed_m = p.y - bed.height_m(p.x, p.z);
+        let water_body = body_from_world * ocean.water_velocity_above_bed_mps(p, t_s, above_bed_m);
+        let accel_body = if depth_m > 0.0 {
+            body_from_world * ocean.swell.orbital_acceleration_mps2(p, t_s)
+        } else {
+            DVec3::ZERO
+        };
+        let top_depth_m = depth_m - half_h;
+        let submerged_fraction = self.submerged_fraction(state);
+        Surroundings {
+            top_depth_m,
+            submerged_fraction,
+            water_mps: Vector3::new(water_body.x, water_body.y, water_body.z),
+            water_mps2: Vector3::new(accel_body.x, accel_body.y, accel_body.z),
+            breaching_surface_vy_mps: (top_depth_m <= 0.0 && submerged_fraction > 0.0)
+                .then(|| ocean.surface_vertical_velocity_mps(p.x, p.z, t_s)),
+        }
+    }
+
+    /// What the pilot law (or an open-loop command) asks of the
+    /// thrusters, body frame.
+    fn commanded_wrench(
+        &mut self,
+        command: &Command,
+        state: &VehicleState,
+        env: &Surroundings,
+        t_s: f64,
+    ) -> Vector6<f64> {
+        if let Some(t) = command.thrust_n {
+            return Vector6::from_column_slice(&t);
+        }
+        let (_, _, psi) = state.euler_rad();
+        let faults = command.faults;
+        let mut nu_r = state.nu;
+        for i in 0..3 {
+            nu_r[i] -= env.water_mps[i];
+        }
+        // The autopilot holds the compass's heading and the pressure
+        // sensor's depth, drift and all.
+        let observation = PilotObservation {
+            nu_r,
+            top_depth_m: env.top_depth_m,
+            heading_rad: psi + faults.compass_error_rad(t_s),
+            depth_m: faults.sensed_depth_m(-state.position_m.y, t_s),
+        };
+        self.pilot.step(
+            &command.sticks,
+            (command.yaw_mode, command.heave_mode),
+            &observation,
+            &self.config.vehicle,
+            self.dt_s,
+        )
+    }
+
+    /// The model's input this step: the wrench the actuators and thrusters
+    /// deliver of `tau_c` (after the lag and saturation, less what faulty
+    /// thrusters leave out), with the thrust line's moments and the
+    /// cable's pull.
+    fn delivered_input(
+        &mut self,
+        command: &Command,
+        state: &VehicleState,
+        env: &Surroundings,
+        tau_c: &Vector6<f64>,
+    ) -> Result<ModelInput, SimError> {
+        let (phi, theta, _) = state.euler_rad();
+        let faults = command.faults;
+        let mut input = ModelInput {
+            nu: state.nu,
+            water_velocity_mps: env.water_mps,
+            water_acceleration_mps2: env.water_mps2,
+            phi_rad: phi,
+            theta_rad: theta,
+            tau: Vector6::zeros(),
+            submerged_fraction: env.submerged_fraction,
+        };
+        input.tau = self.actuator.step(tau_c, self.dt_s);
+        self.check_finite(input.tau.as_slice(), "thrust")?;
+        // A sound vehicle delivers the actuator's wrench as it is (B B⁺ τ
+        // = τ over the whole envelope, tested in roview-marine; taking it
+        // as is keeps sound runs bit for bit what they were); faulty
+        // thrusters deliver their share of what the allocation asks.
+        if faults.thrusters_sound() {
+            self.thrust_n = self.allocation.allocate(&input.tau);
+        } else {
+            let (f, tau) = self.allocation.deliver(&input.tau, &faults.health());
+            self.thrust_n = f;
+            input.tau = tau;
+        }
+        self.delivered_tau = input.tau;
+        // Surge and sway thrust act on the thrusters' line, below the body
+        // origin (open-loop wrenches are given about the origin already).
+        if command.thrust_n.is_none() {
+            let (k, m) = self
+                .config
+                .vehicle
+                .horizontal_thrust_moments(input.tau[0], input.tau[1]);
+            input.tau[3] += k;
+            input.tau[4] += m;
+        }
+        // The cable's pull (last step's tension at the vehicle) acts at the
+        // vehicle origin, so it adds a force and no moment.
+        let load = state.world_from_body.conjugate() * self.tether_load_world_n;
+        for (i, f) in [load.x, load.y, load.z].into_iter().enumerate() {
+            input.tau[i] += f;
+        }
+        Ok(input)
+    }
+
+    /// The world velocity and angular velocity after this step's
+    /// acceleration `nu_dot` (semi-implicit Euler: the new velocity moves
+    /// the pose), clamped through the water where the pilot law flies and
+    /// held to the surface's own rise once the frame breaches it.
+    fn next_velocity(
+        &self,
+        command: &Command,
+        state: &VehicleState,
+        env: &Surroundings,
+        nu_dot: &Vector6<f64>,
+    ) -> Result<(DVec3, DVec3), SimError> {
+        let dt = self.dt_s;
+        let mut nu_new = state.nu + nu_dot * dt;
+        // The final safety clamp on the velocity through the water acts
+        // only where the pilot law flies: in the water. A vehicle falling
+        // through the air, or driven by open-loop thrust for a model
+        // study, moves as the model says.
+        if command.thrust_n.is_none() && env.submerged_fraction >= 0.5 {
+            let mut nu_r_new = nu_new;
+            for i in 0..3 {
+                nu_r_new[i] -= env.water_mps[i];
+            }
+            let clamped = self.pilot.clamp_velocity(&nu_r_new);
+            for i in 0..6 {
+                nu_new[i] += clamped[i] - nu_r_new[i];
+            }
+        }
+        // ν̇ is the body-frame rate, which already carries the transport
+        // term −ω × v inside C_RB. The world velocity rapier holds rotates
+        // with nothing, so it advances by R (ν̇ + ω × v) dt: converting
+        // ν_new alone would apply the frame's rotation twice.
+        let world_from_body = state.world_from_body;
+        let v_body = DVec3::new(state.nu[0], state.nu[1], state.nu[2]);
+        let omega_body = DVec3::new(state.nu[3], state.nu[4], state.nu[5]);
+        let transport = omega_body.cross(v_body) * dt;
+        let mut v_world =
+            world_from_body * (DVec3::new(nu_new[0], nu_new[1], nu_new[2]) + transport);
+        // Surface-breach constraint: once the frame's top reaches the
+        // surface it may not rise faster than the surface itself.
+        if let Some(surface_vy) = env.breaching_surface_vy_mps
+            && v_world.y > surface_vy
+        {
+            v_world.y = surface_vy;
+        }
+        // The angular velocity needs no transport term: d(R ω)/dt = R ω̇.
+        let w_world = world_from_body * DVec3::new(nu_new[3], nu_new[4], nu_new[5]);
+        self.check_finite(
+            &[
+                v_world.x, v_world.y, v_world.z, w_world.x, w_world.y, w_world.z,
+            ],
+            "velocity",
+        )?;
+        Ok((v_world, w_world))
     }
 
     /// Whether the frame touches structure now, and if the touch began
