@@ -624,3 +624,197 @@ fn plain(material: u32, world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
     }
     return out;
 }
+
+// ---------------------------------------------------------------------
+// The far surfaces (FAR). Beyond the range where the water lets less
+// than a few per cent of a surface's light through (passes.rs,
+// `far_range_m`), a pattern's contrast in the picture is that fraction
+// of its own: the paint's grain, the weld beads, a barnacle's shell and
+// a stone on the seabed change a pixel there by well under a grey
+// level, while a software rasteriser pays for every one of them in full
+// on every pixel. So the far pipeline keeps each material's large
+// patterns (the paint's zones and mottle, the growth field's patches,
+// the seabed's sand and mud, the quay's tidal band) and puts the local
+// mean of the fine ones in their place: their area-weighted colour and
+// occlusion, and the normal unperturbed, which is what the near shading
+// itself fades them to once a pixel spans their period (`detail`). The
+// means are derived in the comments below from the near shaders'
+// constants; `far_surfaces_match_the_near_ones_where_they_meet` checks
+// the pictures agree.
+
+fn far_surface(material: u32, world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32) -> Surface {
+    var s: Surface;
+    s.normal = n;
+    s.specular = 1.0;
+    s.emission = vec3<f32>(0.0);
+    s.occlusion = 1.0;
+    if (MATERIAL == 1u) {
+        s = far_hull_plating(s, world, n, c, niche);
+    } else if (MATERIAL == 3u) {
+        s = far_seabed(s, world);
+    } else if (MATERIAL == 4u) {
+        s = far_concrete(s, world, c);
+    } else {
+        // Fittings and the table's materials are small or plain: the
+        // near shading without its finest pattern (a large footprint
+        // fades it).
+        if (MATERIAL == 2u) {
+            s = fitting(material, world, n, c, 1.0);
+        } else {
+            s = plain(material, world, n, 1.0);
+        }
+    }
+    if (FOULING >= 1u && world.y < frame.attenuation.w && frame.fouling.y >= 0.5) {
+        s = far_foul(s, world, c, niche);
+    }
+    return s;
+}
+
+// The plating's zones, mottle and plate-to-plate tone; the beads (about
+// 1% of the area), rust runs and grain at their mean.
+fn far_hull_plating(s0: Surface, world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32) -> Surface {
+    var out = s0;
+    let h = world.y - frame.attenuation.w;
+    let s = seams(c);
+    let tone = 1.0 + 0.35 * (fbm2_q(c.uv * vec2<f32>(0.9, 1.4)) - 0.5) + 0.12 * (s.plate - 0.5);
+    var albedo: vec3<f32>;
+    if (h > 0.0 && n.y > 0.6) {
+        albedo = vec3<f32>(0.15, 0.18, 0.14) * tone;
+        out.roughness = 0.8;
+    } else if (h > 0.3) {
+        albedo = vec3<f32>(0.035, 0.036, 0.04) * tone;
+        out.roughness = 0.42;
+    } else if (h > -0.45) {
+        albedo = vec3<f32>(0.045, 0.045, 0.045) * tone;
+        out.roughness = 0.55;
+    } else {
+        let leach = smoothstep(0.5, 0.85, fbm2_q(c.uv * 0.55 + 5.0));
+        albedo = mix(vec3<f32>(0.40, 0.085, 0.06), vec3<f32>(0.43, 0.15, 0.11), leach) * tone;
+        out.roughness = 0.82;
+    }
+    // The scrapes near the waterline (their coarse noise; the fine one
+    // at its mean, 0.5).
+    let rub = smoothstep(1.3, 0.3, abs(h + 0.2)) * select(1.0, 0.0, n.y > 0.6);
+    let exposed = clamp(rub + 0.8 * niche, 0.0, 1.0);
+    let scrape = noise2(c.uv * vec2<f32>(2.2, 16.0)) * 0.7 + 0.15;
+    albedo = mix(albedo, vec3<f32>(0.3, 0.3, 0.28), smoothstep(0.74, 0.8, scrape) * exposed);
+    albedo = mix(albedo, vec3<f32>(0.25, 0.11, 0.045), smoothstep(0.8, 0.86, scrape) * exposed);
+    out.albedo = albedo;
+    return out;
+}
+
+// Sand and mud, their patches and the organic film; the ripples (a
+// cosine's mean), the stones and shell (2% of the area) and the burrows
+// (under 1%) at their mean.
+fn far_seabed(s0: Surface, world: vec3<f32>) -> Surface {
+    var out = s0;
+    let uv = world.xz;
+    let sandy = smoothstep(0.38, 0.62, fbm2_q(uv * 0.09 + 2.0));
+    let patches = fbm2_q(uv * 0.6) - 0.5;
+    var albedo = mix(vec3<f32>(0.2, 0.185, 0.15), vec3<f32>(0.42, 0.38, 0.29), sandy) * (1.0 + 0.5 * patches);
+    albedo = mix(albedo, vec3<f32>(0.1, 0.11, 0.07), 0.5 * smoothstep(0.6, 0.8, fbm2_q(uv * 0.35 + 7.0)) * (1.0 - sandy));
+    out.albedo = albedo;
+    out.roughness = 0.95;
+    return out;
+}
+
+// The concrete's mottle, stains and tidal band; aggregate and joints at
+// their mean; the crust's barnacles as `far_barnacles`.
+fn far_concrete(s0: Surface, world: vec3<f32>, c: Chart) -> Surface {
+    var out = s0;
+    let h = world.y - frame.attenuation.w;
+    var albedo = vec3<f32>(0.42, 0.41, 0.38) * (1.0 + 0.5 * (fbm2_q(c.uv * 0.8) - 0.5));
+    let stain = smoothstep(0.5, 0.8, noise2(vec2<f32>(c.uv.x * 14.0, c.uv.y * 0.6))) * exp(-abs(fract(c.uv.y / 1.2) * 1.2) / 0.8);
+    albedo = mix(albedo, vec3<f32>(0.3, 0.22, 0.15), 0.5 * stain);
+    let wet = smoothstep(0.6, 0.0, h);
+    let algae = wet * smoothstep(-4.0, -0.5, h) * (0.55 + 0.45 * fbm2_q(c.uv * vec2<f32>(1.5, 3.0)));
+    albedo = mix(albedo, mix(vec3<f32>(0.06, 0.08, 0.04), vec3<f32>(0.14, 0.14, 0.06), noise2(c.uv * 2.0)), algae);
+    let crust = smoothstep(0.55, 0.7, noise2(c.uv * 9.0)) * wet * smoothstep(-2.5, -0.3, h) * (1.0 - step(0.2, h));
+    out.albedo = albedo;
+    out.roughness = 0.92;
+    let b = far_barnacles(out, 0.7);
+    out.albedo = mix(out.albedo, b.albedo, crust);
+    out.occlusion = mix(1.0, b.occlusion, crust);
+    return out;
+}
+
+// The barnacles' mean over their grid: a cell of the 26-a-metre grid
+// holds a shell with probability min(crowd, 1), crowd = density·(0.4 +
+// 1.2 u), u the crowding noise (mean 0.5): about 0.08 + 0.85·density.
+// A shell's radius is 0.2 + 0.34 r² cells (r uniform), so its disc is
+// π E[radius²] = 0.34 of a cell, and with the overlaps and the shells
+// reaching over from neighbouring cells about 0.3 of the area per
+// shell-bearing cell is shell. Of a shell, the aperture (ρ < 0.32, a
+// tenth of the disc) is near black at occlusion 0.4; the wall is
+// (0.8, 0.78, 0.7) × ridges (mean 0.8) × its tone (mean 1), occlusion
+// 0.7 + 0.3 ρ (0.915 area-weighted over the wall). The contact and
+// fallen shadows round the base fade with the footprint (`seen`) and
+// are gone at these ranges.
+fn far_barnacles(s: Surface, density: f32) -> Surface {
+    var out = s;
+    let shell = 0.3 * min(0.08 + 0.85 * density, 0.92);
+    let wall = vec3<f32>(0.64, 0.624, 0.56);
+    let shell_albedo = 0.9 * wall + 0.1 * vec3<f32>(0.06, 0.06, 0.055);
+    out.albedo = mix(s.albedo, shell_albedo, shell);
+    out.occlusion = mix(s.occlusion, 0.864, shell); // 0.9 · 0.915 + 0.1 · 0.4
+    out.roughness = mix(s.roughness, 0.7, shell);
+    return out;
+}
+
+// The fouled hull far off: the slime's film and tone (its flecks at
+// their mean), the growth field and its coarse ragged edge as near, the
+// weed as its turf and tufts at their mean cover (0.65, which the near
+// weed fades to once a pixel spans a tuft), the barnacles as above and
+// the mussel clumps with their shells at their mean.
+fn far_foul(s0: Surface, world: vec3<f32>, c: Chart, niche: f32) -> Surface {
+    let depth = frame.attenuation.w - world.y;
+    let lof = frame.fouling.y;
+    var s = s0;
+    let film = fbm2_q(c.uv * vec2<f32>(0.9, 0.6) + 11.0);
+    let amount = clamp((0.3 + 0.12 * min(lof, 4.0)) * (0.55 + 0.9 * film + 0.15), 0.0, 0.85);
+    let tone = mix(vec3<f32>(0.13, 0.14, 0.06), vec3<f32>(0.2, 0.15, 0.07), noise2(c.uv * 0.5 + 3.0));
+    s.albedo = mix(s0.albedo, tone, amount);
+    s.roughness = mix(s0.roughness, 0.45, amount);
+    if (FOULING < 2u) { return s; }
+    let th = frame.fouling.x;
+    let g = growth(world, niche, depth);
+    let cover = smoothstep(th - 0.05, th + 0.05, g + (noise2(c.uv * 9.0) - 0.5) * 0.08);
+    let weedy = select(smoothstep(2.8, 0.9, depth + 1.2 * niche), 1.0, FOULING == 2u);
+    // The weed's turf and its tufts at their mean (weed(), far = 0;
+    // the tips' lightening at its mean, 0.8 + 0.45 · 0.5).
+    var m = s;
+    let fresh = mix(vec3<f32>(0.12, 0.24, 0.05), vec3<f32>(0.2, 0.17, 0.06), clamp(depth / 3.0, 0.0, 1.0));
+    m.albedo = mix(mix(s.albedo, fresh * 0.35, 0.8), fresh * 1.025, 0.65);
+    m.roughness = 0.55;
+    m.occlusion = 0.825; // mix(0.5, 1.0, 0.65)
+    if (FOULING >= 3u) {
+        let hard = far_barnacles(s, 0.7 + 0.5 * clamp((g - th) * 4.0, 0.0, 1.0));
+        m.albedo = mix(hard.albedo, m.albedo, weedy);
+        m.roughness = mix(hard.roughness, m.roughness, weedy);
+        m.occlusion = mix(hard.occlusion, m.occlusion, weedy);
+        if (FOULING >= 4u) {
+            m = far_mussels(m, world, g - th);
+        }
+    }
+    var out = s;
+    out.albedo = mix(s.albedo, m.albedo, cover);
+    out.roughness = mix(s.roughness, m.roughness, cover);
+    out.occlusion = mix(s.occlusion, m.occlusion, cover);
+    return out;
+}
+
+// The mussel clumps (their coarse field as near) with the shells at
+// their mean: the nearest of the 17-a-metre grid's ellipses (0.62 × 0.3
+// cells) lies within the shell's edge over about 0.45 of the area; its
+// blue-black at the growth lines' mean (0.85); the tunicates, a value
+// noise's top tenth, at their mean cover of 0.08.
+fn far_mussels(s: Surface, world: vec3<f32>, cover: f32) -> Surface {
+    var out = s;
+    let clump = smoothstep(0.5, 0.62, noise(world * 2.6) + 0.3 * cover);
+    if (clump <= 0.0) { return out; }
+    let inside = 0.45 * clump;
+    let blue = vec3<f32>(0.035, 0.04, 0.065) * 0.85 + vec3<f32>(0.05, 0.04, 0.02) * 0.15;
+    out.albedo = mix(mix(s.albedo * 0.5, blue, inside), vec3<f32>(0.7, 0.62, 0.5), 0.08 * clump);
+    out.roughness = mix(s.roughness, 0.28, inside);
+    return out;
+}

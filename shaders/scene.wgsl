@@ -62,6 +62,11 @@ override FOULING_MASK: bool = false;
 // pixels a period where the pilot works, and fade out (materials.wgsl,
 // `detail`) while llvmpipe still pays for them in full.
 override FINE_DETAIL: bool = true;
+// FAR: the far surfaces' pipeline (materials.wgsl, "The far
+// surfaces"): each material's large patterns and the local mean of its
+// fine ones, for what lies where the water lets so little of a surface's
+// light through that its detail cannot show (passes.rs, `far_range_m`).
+override FAR: bool = false;
 
 // How much of side lamp i's light reaches p past the shadow map, with
 // `taps` comparisons (a constant at every call, so the other cases
@@ -201,6 +206,9 @@ fn ggx(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, roughness: f32) -> f32 {
 fn surface_of(material: u32, world: vec3<f32>, n: vec3<f32>, niche: f32, fp: f32) -> Surface {
     let c = chart(world, n);
     var s: Surface;
+    if (FAR) {
+        return far_surface(material, world, n, c, niche);
+    }
     if (MATERIAL == 1u) {
         s = hull_plating(world, n, c, niche, fp);
     } else if (MATERIAL == 2u) {

@@ -30,7 +30,10 @@
 //! Before the passes, `culling` drops what the camera cannot see (meshes
 //! outside the frustum, the marine snow's cells out of view; from under
 //! the water, the triangles standing above the crests, which the opaque
-//! surface hides: `resources::CUT_ABOVE_WATER_Y_M`), and
+//! surface hides: `resources::CUT_ABOVE_WATER_Y_M`; a large mesh's grid
+//! cells outside the frustum, `mesh_cells`), the cells the water leaves
+//! too faint for detail go to the far surfaces' pipeline (`mesh_cells`),
+//! and
 //! `Renderer::warm_up` builds a dive's pipelines before its first frame.
 //! `layout` has the descriptor shorthands the passes share with a front
 //! end's own overlay (the game's HUD painter draws with them on the
@@ -42,6 +45,7 @@ mod daylight;
 pub mod harbour_scene;
 pub mod layout;
 mod lettering;
+mod mesh_cells;
 mod passes;
 pub mod renderer;
 mod resources;
@@ -53,6 +57,7 @@ mod window;
 
 pub use capture::{Capture, CapturedFrame};
 pub use harbour_scene::{flat_seabed, harbour_meshes};
+pub use mesh_cells::{FAR_TRANSMITTANCE, far_range_m};
 pub use passes::DisplayFrame;
 pub use renderer::{
     COMMON_WGSL, DAYLIGHT_WGSL, Frame, MATERIALS_WGSL, POST_WGSL, RenderError, Renderer,

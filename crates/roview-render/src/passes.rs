@@ -6,6 +6,8 @@
 //! readback of the product, the window, the mirror camera) encodes the
 //! same graph (`Renderer::encode`).
 
+use std::ops::Range;
+
 use glam::Vec3;
 use roview_ocean::WaterOptics;
 
@@ -14,6 +16,7 @@ use crate::culling::{
 };
 use crate::daylight::DaylightField;
 use crate::layout::{bind_sampler, bind_view};
+use crate::mesh_cells::{Bounds, CellDraw, CellView, FarCells, caster_reach_m, far_range_m};
 use crate::renderer::{
     AUTO_EXPOSURE_KEY, AUTO_EXPOSURE_MAX_FACTOR, AUTO_EXPOSURE_MIN_FACTOR, AUTO_EXPOSURE_TAU_S,
     CAMERA_APERTURE_M, CAMERA_FOCUS_M, Frame, FrameUniform, LampsUniform, POST_BLUR, POST_GRAIN,
@@ -94,6 +97,9 @@ struct FrameVariants {
     mask: bool,
     /// The surfaces' finest patterns (not in the low preset).
     fine: bool,
+    /// Cells past the far range are drawn with the far surfaces'
+    /// pipelines (`mesh_cells`).
+    far: bool,
 }
 
 impl FrameVariants {
@@ -151,6 +157,7 @@ impl FrameVariants {
             auto_exposure,
             mask: scene.view == View::FoulingMask,
             fine: scene.quality != Quality::Low,
+            far: far_cells(scene).is_some(),
         }
     }
 
@@ -168,6 +175,34 @@ impl FrameVariants {
             flood: self.flood,
             mask: self.mask,
             fine: self.fine,
+            far: false,
+        }
+    }
+
+    /// The far surfaces' pipeline for meshes of a family: their large
+    /// patterns only, and no lamps (materials.wgsl, "The far surfaces").
+    fn scene_far(&self, family: MaterialFamily) -> PipelineKey {
+        match self.scene(family) {
+            PipelineKey::Scene {
+                fouling,
+                family,
+                daylight_field,
+                water,
+                ..
+            } => PipelineKey::Scene {
+                lit: false,
+                shadow_taps: 0,
+                shared_shadow: false,
+                fouling,
+                family,
+                daylight_field,
+                water,
+                flood: false,
+                mask: false,
+                fine: false,
+                far: true,
+            },
+            other => other,
         }
     }
 
@@ -317,15 +352,16 @@ impl Renderer {
 
     /// Compiles what the frames of `scene` drawn into `format` can need
     /// before the first is shown: the pipelines for the camera above and
-    /// under the water and for both states of the daylight field
-    /// (structure comes into its box as the vehicle moves), and the
-    /// software rasteriser's own variants, which it builds at the first
-    /// draw, by drawing each case once into a small target (and baking the
-    /// daylight field once). A dive
-    /// then starts after this instead of freezing twice in its first
-    /// second (each scene pipeline costs ~60 ms to make on lavapipe, and
-    /// the first draw with it as much again). The auto exposure meters a
-    /// channel of its own here, so no camera's exposure moves.
+    /// under the water (below the troughs, with the far cells' pipelines)
+    /// and for both states of the daylight field (structure comes into
+    /// its box as the vehicle moves), made side by side on the cores
+    /// (`make_pipelines`), and the software rasteriser's own variants,
+    /// which it builds at the first draw, by drawing each case once into
+    /// a small target (and baking the daylight field once). A dive then
+    /// starts after this instead of freezing in its first seconds (each
+    /// scene pipeline costs ~80 ms to make on lavapipe, there are 30, and
+    /// the first draw with one costs as much again). The auto exposure
+    /// meters a channel of its own here, so no camera's exposure moves.
     pub fn warm_up(&self, scene: &RenderScene, format: wgpu::TextureFormat) {
         let (w, h) = (64, 36);
         let texture = texture_2d(
@@ -341,8 +377,27 @@ impl Renderer {
         let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
         let key = self.display_key(&scene, w, h);
         // Above and under the surface (the dive starts on the quay), with
-        // and without structure shading the daylight.
-        for (side_m, field) in [(1.0, false), (1.0, true), (-1.0, false), (-1.0, true)] {
+        // and without structure shading the daylight; under it below the
+        // troughs, where the far cells' pipelines are drawn too.
+        let under_m = -(scene.swell.max_height_m() as f32 + 1.0);
+        let cases = [(1.0, false), (1.0, true), (under_m, false), (under_m, true)];
+        // Their pipelines first, made side by side.
+        let mut keys: Vec<PipelineKey> = Vec::new();
+        for (side_m, field) in cases {
+            scene.camera.position.y = scene.sea_level_y + side_m;
+            let mut v = FrameVariants::of(&scene, key, (Some(format), false), field);
+            v.far &= !res.full_detail;
+            for k in FrameKeys::of(&scene, v).all() {
+                if !keys.contains(&k) && !res.has_pipeline(k) {
+                    keys.push(k);
+                }
+            }
+        }
+        for (k, made) in self.make_pipelines(&keys) {
+            res.pipeline(k, || made);
+        }
+        // Then a frame of each, for the driver's own variants.
+        for (side_m, field) in cases {
             scene.camera.position.y = scene.sea_level_y + side_m;
             res.field_override = Some(field);
             let mut encoder = self.device.create_command_encoder(&Default::default());
@@ -427,15 +482,16 @@ impl Renderer {
             PostTo::Offscreen => Some(DISPLAY_FORMAT),
             PostTo::View(_, format) => Some(format),
         };
-        let v = FrameVariants::of(scene, key, (post_format, linear_readback), field);
-        let pipelines = self.frame_pipelines(res, scene, v);
+        let mut v = FrameVariants::of(scene, key, (post_format, linear_readback), field);
+        v.far &= !res.full_detail;
+        let pipelines = self.frame_pipelines(res, &FrameKeys::of(scene, v));
         self.ensure_binds(res, scene, key, v.auto_exposure);
         let res = &*res;
         let mut uniform = Self::uniform(scene, key.0, key.1);
         uniform.field = field_at;
         self.queue
             .write_buffer(&self.bufs.frame, 0, bytemuck::bytes_of(&uniform));
-        let drawn = Drawn::of(scene, res, &uniform);
+        let drawn = Drawn::of(scene, res, &uniform, v.far);
         let waves = waves_uniform(scene, &drawn.in_range);
         self.queue
             .write_buffer(&self.bufs.waves, 0, bytemuck::bytes_of(&waves));
@@ -443,7 +499,7 @@ impl Renderer {
         self.queue
             .write_buffer(&self.bufs.snow, 0, bytemuck::bytes_of(&snow));
 
-        let lamps_bind = self.shadow_passes(encoder, scene, &drawn.in_range, v, res);
+        let lamps_bind = self.shadow_passes(encoder, scene, &drawn, v, res);
         self.mark(encoder, Mark::Shadows);
         let targets = res.targets(key);
         if let Some(water) = &pipelines.water {
@@ -454,7 +510,7 @@ impl Renderer {
             let mut pass = depth_pass(encoder, &targets.depth_view, "depth prepass");
             pass.set_pipeline(&self.prepass_pipeline);
             pass.set_bind_group(0, &self.bufs.frame_bind, &[]);
-            draw_meshes(&mut pass, &drawn.in_view, drawn.low_only);
+            drawn.draw_cells(&mut pass, |_| true, None);
         }
         self.mark(encoder, Mark::Prepass);
         let binds = [
@@ -535,25 +591,45 @@ impl Renderer {
         }
     }
 
-    /// The pipeline variants `v` names, made on first use.
-    fn frame_pipelines(
-        &self,
-        res: &mut Resources,
-        scene: &RenderScene,
-        v: FrameVariants,
-    ) -> FramePipelines {
-        // Shadow shafts in the water where the preset filters its shadows
-        // widest (high); see scene.wgsl, beams().
-        let shafts = scene.shadows && scene.quality.settings().2 >= 2;
+    /// The pipelines `keys` name, made on first use.
+    fn frame_pipelines(&self, res: &mut Resources, keys: &FrameKeys) -> FramePipelines {
+        let mut get = |k| self.pipeline(res, k);
         FramePipelines {
-            scene: SCENE_FAMILIES.map(|f| self.pipeline(res, v.scene(f))),
-            post: v.post.map(|k| self.pipeline(res, k)),
-            water: v
-                .water_pass(shafts)
-                .map(|key| [0, 1].map(|half| self.pipeline(res, PipelineKey::Water { key, half }))),
-            backdrop: self.pipeline(res, PipelineKey::Backdrop { water: v.water() }),
-            surface: self.pipeline(res, PipelineKey::Surface { water: v.water() }),
+            scene: keys.scene.map(&mut get),
+            scene_far: keys.scene_far.map(|f| f.map(&mut get)),
+            post: keys.post.map(&mut get),
+            water: keys.water.map(|w| w.map(&mut get)),
+            backdrop: get(keys.backdrop),
+            surface: get(keys.surface),
         }
+    }
+
+    /// Makes the pipelines `keys` name, on as many threads as there are
+    /// cores (up to four): a software driver compiles each on the thread
+    /// that asks, ~80 ms for a scene pipeline on lavapipe.
+    fn make_pipelines(&self, keys: &[PipelineKey]) -> Vec<(PipelineKey, wgpu::RenderPipeline)> {
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .clamp(1, 4);
+        std::thread::scope(|s| {
+            let workers: Vec<_> = (0..threads)
+                .map(|t| {
+                    s.spawn(move || {
+                        keys.iter()
+                            .skip(t)
+                            .step_by(threads)
+                            .map(|&k| (k, self.make_pipeline(k)))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            // A worker that failed leaves its pipelines to be made on
+            // first use.
+            workers
+                .into_iter()
+                .flat_map(|w| w.join().unwrap_or_default())
+                .collect()
+        })
     }
 
     /// The water volume, four range slices a pass (what a render pass may
@@ -650,18 +726,16 @@ impl Renderer {
         for (i, b) in binds.iter().enumerate() {
             pass.set_bind_group(i as u32, *b, &[]);
         }
-        for (family, pipeline) in SCENE_FAMILIES.iter().zip(&pipelines.scene) {
-            let of_family: Vec<&GpuMesh> = drawn
-                .in_view
-                .iter()
-                .copied()
-                .filter(|m| m.material.family() == *family)
-                .collect();
-            if of_family.is_empty() {
-                continue;
+        for (i, family) in SCENE_FAMILIES.iter().enumerate() {
+            let of_family = |m: &GpuMesh| m.material.family() == *family;
+            drawn.draw_cells(
+                &mut pass,
+                of_family,
+                Some((CellDraw::Near, &pipelines.scene[i])),
+            );
+            if let Some(far) = &pipelines.scene_far {
+                drawn.draw_cells(&mut pass, of_family, Some((CellDraw::Far, &far[i])));
             }
-            pass.set_pipeline(pipeline);
-            draw_meshes(&mut pass, &of_family, drawn.low_only);
         }
         // The backdrop before the surface: seen from above, the sea
         // surface blends over the water behind it.
@@ -865,7 +939,7 @@ impl Renderer {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &RenderScene,
-        meshes: &[&GpuMesh],
+        drawn: &Drawn<'_>,
         v: FrameVariants,
         res: &'r Resources,
     ) -> &'r wgpu::BindGroup {
@@ -873,6 +947,11 @@ impl Renderer {
         let shadows = scene.shadows && !scene.side_lamps.is_empty();
         let size = if shadows { map_size } else { 1 };
         let maps = res.shadow_maps(size);
+        // Shadow shafts in the water (the beams sample the maps along the
+        // view rays, frame_pipelines).
+        let shafts = v
+            .water_pass(scene.shadows && pcf >= 2)
+            .is_some_and(|k| k.shadowed);
         // The lamps' reach: under water their light keeps under 1/1000 of
         // itself past the draw range, so what lies beyond casts no shadow
         // anyone can see (the shadow maps' far plane) and scatters nothing
@@ -929,7 +1008,22 @@ impl Renderer {
             let mut pass = depth_pass(encoder, &maps.layers[i], "shadow");
             pass.set_pipeline(&self.shadow_pipeline);
             pass.set_bind_group(0, vbind, &[]);
-            draw_meshes(&mut pass, meshes, false);
+            // The casters: in the map's frustum and, unless the beams'
+            // shafts sample the map along the view rays, no farther from
+            // the lamp than what receives the shadows.
+            let casters = CellView {
+                planes: frustum_planes(view_proj),
+                eye,
+                far: None,
+                reach_m: (!shafts)
+                    .then(|| drawn.near_bounds.map_or(0.0, |b| caster_reach_m(eye, b))),
+            };
+            for m in &drawn.in_range {
+                let runs = casters.runs(&m.cells, m.index_count);
+                if !runs.is_empty() {
+                    draw_runs(&mut pass, m, runs.into_iter().map(|(run, _)| run));
+                }
+            }
         }
         if !shadows {
             // Clear both layers so the bound map is defined.
@@ -987,21 +1081,12 @@ fn fullscreen(
     pass.draw(0..3, 0..1);
 }
 
-/// Draws `meshes`; `low_only`: only their triangles reaching down to
-/// `CUT_ABOVE_WATER_Y_M` (a camera under the water).
-fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, meshes: &[&GpuMesh], low_only: bool) {
-    for m in meshes {
-        let count = if low_only {
-            m.index_count_low
-        } else {
-            m.index_count
-        };
-        if count == 0 {
-            continue;
-        }
-        pass.set_vertex_buffer(0, m.vertices.slice(..));
-        pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..count, 0, 0..1);
+/// Draws `runs` of a mesh's index buffer.
+fn draw_runs(pass: &mut wgpu::RenderPass<'_>, m: &GpuMesh, runs: impl Iterator<Item = Range<u32>>) {
+    pass.set_vertex_buffer(0, m.vertices.slice(..));
+    pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+    for run in runs {
+        pass.draw_indexed(run, 0, 0..1);
     }
 }
 
@@ -1030,10 +1115,51 @@ const SCENE_FAMILIES: [MaterialFamily; 5] = [
     MaterialFamily::Concrete,
 ];
 
+/// The pipeline variants one frame draws with, in `FramePipelines`'s
+/// shape.
+struct FrameKeys {
+    scene: [PipelineKey; 5],
+    scene_far: Option<[PipelineKey; 5]>,
+    post: Option<PipelineKey>,
+    water: Option<[PipelineKey; 2]>,
+    backdrop: PipelineKey,
+    surface: PipelineKey,
+}
+
+impl FrameKeys {
+    fn of(scene: &RenderScene, v: FrameVariants) -> Self {
+        // Shadow shafts in the water where the preset filters its shadows
+        // widest (high); see scene.wgsl, beams().
+        let shafts = scene.shadows && scene.quality.settings().2 >= 2;
+        Self {
+            scene: SCENE_FAMILIES.map(|f| v.scene(f)),
+            scene_far: v.far.then(|| SCENE_FAMILIES.map(|f| v.scene_far(f))),
+            post: v.post,
+            water: v
+                .water_pass(shafts)
+                .map(|key| [0, 1].map(|half| PipelineKey::Water { key, half })),
+            backdrop: PipelineKey::Backdrop { water: v.water() },
+            surface: PipelineKey::Surface { water: v.water() },
+        }
+    }
+
+    /// Every key, once each.
+    fn all(&self) -> Vec<PipelineKey> {
+        let mut keys: Vec<PipelineKey> = self.scene.to_vec();
+        keys.extend(self.scene_far.iter().flatten());
+        keys.extend(self.post);
+        keys.extend(self.water.iter().flatten());
+        keys.extend([self.backdrop, self.surface]);
+        keys
+    }
+}
+
 /// The pipelines one frame draws with (made, or found, before its passes).
 struct FramePipelines {
     /// Per `SCENE_FAMILIES`.
     scene: [wgpu::RenderPipeline; 5],
+    /// The same for the far cells, where the frame has them.
+    scene_far: Option<[wgpu::RenderPipeline; 5]>,
     post: Option<wgpu::RenderPipeline>,
     /// Each half of the water volume's slices, where the frame has one.
     water: Option<[wgpu::RenderPipeline; 2]>,
@@ -1049,14 +1175,19 @@ struct Drawn<'r> {
     /// Those of them in the camera's frustum, less what stands out of
     /// the water unseen from under it.
     in_view: Vec<&'r GpuMesh>,
-    /// Only the triangles reaching down to `CUT_ABOVE_WATER_Y_M`.
-    low_only: bool,
+    /// Per mesh in view, the runs of its cells drawn and how: those in
+    /// the frustum, only the triangles reaching down to
+    /// `CUT_ABOVE_WATER_Y_M` where the rest is hidden.
+    runs: Vec<Vec<(Range<u32>, CellDraw)>>,
+    /// The bounds of the cells drawn near: all that receives the lamps'
+    /// shadows.
+    near_bounds: Option<Bounds>,
     /// The sea surface's grid.
     grid: Option<&'r SurfaceGrid>,
 }
 
 impl<'r> Drawn<'r> {
-    fn of(scene: &RenderScene, res: &'r Resources, uniform: &FrameUniform) -> Self {
+    fn of(scene: &RenderScene, res: &'r Resources, uniform: &FrameUniform, far: bool) -> Self {
         let underwater = scene.camera.position.y < scene.sea_level_y;
         let range_limit = if underwater {
             draw_range_m(&scene.water)
@@ -1077,19 +1208,80 @@ impl<'r> Drawn<'r> {
         // hidden (`CUT_ABOVE_WATER_Y_M`): whole meshes, and the triangles
         // of the rest above the cut.
         let hidden_above = hidden_above_y(scene).filter(|_| !res.draw_hidden);
-        let in_view = in_range
+        let in_view: Vec<&GpuMesh> = in_range
             .iter()
             .copied()
             .filter(|m| sphere_in_frustum(&planes, m.centre, m.radius))
             .filter(|m| hidden_above.is_none_or(|y| m.min.y <= y))
             .collect();
+        let low_only = hidden_above.is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M);
+        let cells = CellView {
+            planes,
+            eye: scene.camera.position,
+            far: far_cells(scene).filter(|_| far),
+            reach_m: None,
+        };
+        let end = |m: &GpuMesh| {
+            if low_only {
+                m.index_count_low
+            } else {
+                m.index_count
+            }
+        };
+        let runs = in_view
+            .iter()
+            .map(|m| cells.runs(&m.cells, end(m)))
+            .collect();
+        let near_bounds = in_view
+            .iter()
+            .fold(None, |b, m| cells.near_bounds(&m.cells, end(m), b));
         Self {
             in_range,
             in_view,
-            low_only: hidden_above.is_some_and(|y| y <= CUT_ABOVE_WATER_Y_M),
+            runs,
+            near_bounds,
             grid: res.grid.as_ref(),
         }
     }
+
+    /// Draws the runs of the meshes in view that `keep` keeps: those
+    /// drawn as `with` says with its pipeline (set only where there is
+    /// something to draw), or all with the pass's pipeline.
+    fn draw_cells(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        keep: impl Fn(&GpuMesh) -> bool,
+        with: Option<(CellDraw, &wgpu::RenderPipeline)>,
+    ) {
+        let mut pipeline = with.map(|(_, p)| p);
+        for (m, runs) in self.in_view.iter().zip(&self.runs) {
+            if !keep(m) {
+                continue;
+            }
+            let mut drawn = runs
+                .iter()
+                .filter(|(_, how)| with.is_none_or(|(want, _)| *how == want))
+                .peekable();
+            if drawn.peek().is_none() {
+                continue;
+            }
+            if let Some(p) = pipeline.take() {
+                pass.set_pipeline(p);
+            }
+            draw_runs(pass, m, drawn.map(|(run, _)| run.clone()));
+        }
+    }
+}
+
+/// The far cells of a frame's meshes (`mesh_cells`): in the pilot's
+/// picture from under the water, below every trough, past the far range;
+/// none for a camera among the waves or above them, or a tool view.
+pub(crate) fn far_cells(scene: &RenderScene) -> Option<FarCells> {
+    let below_y = scene.sea_level_y - (scene.swell.max_height_m() as f32 + 0.1);
+    (scene.view == View::Final && scene.camera.position.y < below_y).then(|| FarCells {
+        range_m: far_range_m(&scene.water),
+        below_y,
+    })
 }
 
 /// What the scene pass draws and with what.

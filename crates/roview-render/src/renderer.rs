@@ -926,6 +926,7 @@ impl Renderer {
                 flood,
                 mask,
                 fine,
+                far,
             } => mesh_pipeline(
                 &self.device,
                 "scene",
@@ -949,6 +950,7 @@ impl Renderer {
                         ("FLOOD", flag(flood)),
                         ("FOULING_MASK", flag(mask)),
                         ("FINE_DETAIL", flag(fine)),
+                        ("FAR", flag(far)),
                     ],
                     wgpu::CompareFunction::LessEqual,
                 ),

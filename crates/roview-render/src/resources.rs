@@ -9,6 +9,7 @@ use std::sync::{Arc, Weak};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
+use crate::mesh_cells::{CELLED_MIN_TRIANGLES, MeshCell, cell_order};
 use crate::scene::{Material, MaterialFamily, RenderMesh};
 
 /// Radiance in half floats: blendable and filterable everywhere (the beam
@@ -108,6 +109,8 @@ pub(crate) enum PipelineKey {
         /// The surfaces' finest patterns (`FINE_DETAIL`): off in the low
         /// preset, whose half resolution cannot show them.
         fine: bool,
+        /// The far surfaces' shading (`FAR`, `mesh_cells`).
+        far: bool,
     },
     /// Post into a format, with or without the blur (`BLUR`) and the auto
     /// exposure's factor (`AUTO_EXPOSURE`).
@@ -241,6 +244,10 @@ pub(crate) struct GpuMesh {
     /// Its axis-aligned bounds, world, m.
     pub min: Vec3,
     pub max: Vec3,
+    /// Its triangles cell by cell (`mesh_cells`), those reaching down to
+    /// the cut first: the cells cover the index buffer in order, and
+    /// `index_count_low` is where one ends.
+    pub cells: Vec<MeshCell>,
 }
 
 /// The offscreen targets for one internal size and one display size.
@@ -294,6 +301,9 @@ pub(crate) struct Resources {
     /// Draw what a camera under the water cannot see too (tests compare
     /// the pictures with and without the skipping).
     pub draw_hidden: bool,
+    /// Draw every cell with the full shading (tests compare the pictures
+    /// with and without the far surfaces' pipeline).
+    pub full_detail: bool,
 }
 
 impl Resources {
@@ -509,6 +519,11 @@ impl Resources {
             .1
     }
 
+    /// Whether the pipeline `key` names is made.
+    pub fn has_pipeline(&self, key: PipelineKey) -> bool {
+        self.pipelines.iter().any(|(k, _)| *k == key)
+    }
+
     /// The pipeline variant for `key`, made by `make` on first use.
     pub fn pipeline(
         &mut self,
@@ -560,7 +575,11 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
     };
     let (above, low): (Vec<&[u32; 3]>, Vec<&[u32; 3]>) = m.triangles.iter().partition(wholly_above);
     let index_count_low = 3 * low.len() as u32;
-    let indices: Vec<u32> = low.into_iter().chain(above).flatten().copied().collect();
+    let celled = m.triangles.len() >= CELLED_MIN_TRIANGLES;
+    let (mut indices, mut cells) = cell_order(&m.positions, &low, 0, celled);
+    let (above_indices, above_cells) = cell_order(&m.positions, &above, index_count_low, celled);
+    indices.extend(above_indices);
+    cells.extend(above_cells);
     let (lo, hi) = m.positions.iter().fold(
         (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
@@ -586,6 +605,7 @@ fn upload_mesh(device: &wgpu::Device, m: &Arc<RenderMesh>) -> GpuMesh {
         material: m.material,
         min: lo,
         max: hi,
+        cells,
     }
 }
 

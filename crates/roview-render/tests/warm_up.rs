@@ -31,6 +31,9 @@ fn dive_frames() -> Vec<RenderScene> {
     let mut s = RenderScene::open_water(15.0);
     s.meshes = harbour_meshes(&harbour);
     s.fouling_lof = 3;
+    // An exposed berth's swell: a camera a metre down is among its
+    // troughs, and the frames' far cells start deeper.
+    s.swell = roview_ocean::Ocean::new(roview_ocean::SeaPreset::OpenOcean).swell;
     s.snow = true;
     s.post = true;
     s.auto_exposure = Some(0);
