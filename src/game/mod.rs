@@ -403,6 +403,7 @@ impl Game {
                 // its first second; its clock starts after.
                 if let Some(r) = &self.renderer {
                     r.renderer.warm_up(&dive.scene(), r.format());
+                    release_free_heap();
                     self.last_frame = None;
                 }
                 self.dive = Some(dive);
@@ -1103,5 +1104,19 @@ impl ApplicationHandler for Game {
             WindowEvent::RedrawRequested => self.frame(event_loop),
             _ => {}
         }
+    }
+}
+
+/// Hands the heap that the warm-up's pipeline compiles left free back to
+/// the system. The warm-up compiles on every core, and glibc keeps each
+/// compiling thread's arena after the thread ends: ~40 MB of a software
+/// driver's compiler memory (lavapipe's LLVM), which would stay in the
+/// game's resident set for the whole session.
+fn release_free_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only returns free pages of the allocator's
+    // arenas to the kernel; it touches no live allocation.
+    unsafe {
+        libc::malloc_trim(0);
     }
 }

@@ -362,7 +362,10 @@ mod tests {
                 reach_m: None,
             };
             let (mut far_n, mut all) = (0, 0);
-            for m in res.gpu_meshes() {
+            let far_family = |m: &crate::resources::GpuMesh| {
+                crate::passes::FAR_FAMILIES.contains(&m.material.family())
+            };
+            for m in res.gpu_meshes().filter(|m| far_family(m)) {
                 for (run, how) in view.runs(&m.cells, m.index_count) {
                     all += run.len();
                     far_n += if how == CellDraw::Far { run.len() } else { 0 };

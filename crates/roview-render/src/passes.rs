@@ -157,7 +157,10 @@ impl FrameVariants {
             auto_exposure,
             mask: scene.view == View::FoulingMask,
             fine: scene.quality != Quality::Low,
-            far: far_cells(scene).is_some(),
+            // Only where structure shades the daylight: the far cells of
+            // open water are the seabed's alone, and each far pipeline
+            // costs lavapipe ~6 MB and 80 ms to make.
+            far: field && far_cells(scene).is_some(),
         }
     }
 
@@ -733,8 +736,9 @@ impl Renderer {
                 of_family,
                 Some((CellDraw::Near, &pipelines.scene[i])),
             );
-            if let Some(far) = &pipelines.scene_far {
-                drawn.draw_cells(&mut pass, of_family, Some((CellDraw::Far, &far[i])));
+            let far = FAR_FAMILIES.iter().position(|f| f == family);
+            if let (Some(far), Some(j)) = (&pipelines.scene_far, far) {
+                drawn.draw_cells(&mut pass, of_family, Some((CellDraw::Far, &far[j])));
             }
         }
         // The backdrop before the surface: seen from above, the sea
@@ -1119,7 +1123,7 @@ const SCENE_FAMILIES: [MaterialFamily; 5] = [
 /// shape.
 struct FrameKeys {
     scene: [PipelineKey; 5],
-    scene_far: Option<[PipelineKey; 5]>,
+    scene_far: Option<[PipelineKey; 3]>,
     post: Option<PipelineKey>,
     water: Option<[PipelineKey; 2]>,
     backdrop: PipelineKey,
@@ -1133,7 +1137,7 @@ impl FrameKeys {
         let shafts = scene.shadows && scene.quality.settings().2 >= 2;
         Self {
             scene: SCENE_FAMILIES.map(|f| v.scene(f)),
-            scene_far: v.far.then(|| SCENE_FAMILIES.map(|f| v.scene_far(f))),
+            scene_far: v.far.then(|| FAR_FAMILIES.map(|f| v.scene_far(f))),
             post: v.post,
             water: v
                 .water_pass(shafts)
@@ -1154,12 +1158,21 @@ impl FrameKeys {
     }
 }
 
+/// The families drawn with a far pipeline past the far range: the big
+/// meshes (the hull, the seabed, the quay and piles); the rest (the
+/// vehicle, fittings, fenders, lettering) are small and mostly near.
+pub(crate) const FAR_FAMILIES: [MaterialFamily; 3] = [
+    MaterialFamily::Hull,
+    MaterialFamily::Seabed,
+    MaterialFamily::Concrete,
+];
+
 /// The pipelines one frame draws with (made, or found, before its passes).
 struct FramePipelines {
     /// Per `SCENE_FAMILIES`.
     scene: [wgpu::RenderPipeline; 5],
-    /// The same for the far cells, where the frame has them.
-    scene_far: Option<[wgpu::RenderPipeline; 5]>,
+    /// Per `FAR_FAMILIES`, for the far cells, where the frame has them.
+    scene_far: Option<[wgpu::RenderPipeline; 3]>,
     post: Option<wgpu::RenderPipeline>,
     /// Each half of the water volume's slices, where the frame has one.
     water: Option<[wgpu::RenderPipeline; 2]>,
@@ -1221,6 +1234,15 @@ impl<'r> Drawn<'r> {
             far: far_cells(scene).filter(|_| far),
             reach_m: None,
         };
+        // The small meshes' families have no far pipeline: all near.
+        let near_only = CellView { far: None, ..cells };
+        let view_of = |m: &GpuMesh| {
+            if FAR_FAMILIES.contains(&m.material.family()) {
+                &cells
+            } else {
+                &near_only
+            }
+        };
         let end = |m: &GpuMesh| {
             if low_only {
                 m.index_count_low
@@ -1230,11 +1252,11 @@ impl<'r> Drawn<'r> {
         };
         let runs = in_view
             .iter()
-            .map(|m| cells.runs(&m.cells, end(m)))
+            .map(|m| view_of(m).runs(&m.cells, end(m)))
             .collect();
         let near_bounds = in_view
             .iter()
-            .fold(None, |b, m| cells.near_bounds(&m.cells, end(m), b));
+            .fold(None, |b, m| view_of(m).near_bounds(&m.cells, end(m), b));
         Self {
             in_range,
             in_view,
