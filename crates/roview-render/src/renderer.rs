@@ -362,10 +362,10 @@ impl Renderer {
         }];
         let shadow_pipeline = depth_only_pipeline(
             &device,
-            "shadow",
-            &layouts.shadow_pipeline,
+            ("shadow", &layouts.shadow_pipeline),
             (&modules.shadow, "vs_shadow"),
             &position_only,
+            SHADOW_DEPTH_BIAS,
         );
         let meter_pipeline = fullscreen_pipeline(
             &device,
@@ -378,10 +378,12 @@ impl Renderer {
         // shading runs once per pixel (LessEqual) whatever the draw order.
         let prepass_pipeline = depth_only_pipeline(
             &device,
-            "depth prepass",
-            &layouts.prepass_pipeline,
+            ("depth prepass", &layouts.prepass_pipeline),
             (&modules.scene, "vs_main"),
             &MESH_ATTRIBUTES,
+            // The scene pass tests against these depths with LessEqual:
+            // the same depths, no bias.
+            wgpu::DepthBiasState::default(),
         );
         let snow_pipeline = snow_pipeline(&device, &layouts.snow_pipeline, &modules.snow);
         let sampler = |label, filter, compare| {
@@ -516,14 +518,26 @@ impl Renderer {
     }
 }
 
+/// The side lamps' shadow maps' depth bias (in the map's pass, so free in
+/// the scene's): the slope-scaled term pushes a surface seen by the lamp
+/// at a grazing angle back by its own depth slope across a texel, which
+/// a constant bias cannot do without detaching contact shadows; without
+/// it the hull's bilge under the lamps at a metre showed acne, dark
+/// stripes a texel apart (the low preset's 256² map, one tap).
+const SHADOW_DEPTH_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState {
+    constant: 2,
+    slope_scale: 2.0,
+    clamp: 0.0,
+};
+
 /// A pipeline that only writes depth (shadow maps, the depth prepass),
 /// both faces, nearer wins.
 fn depth_only_pipeline(
     device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::PipelineLayout,
+    (label, layout): (&str, &wgpu::PipelineLayout),
     (module, entry): (&wgpu::ShaderModule, &str),
     attributes: &[wgpu::VertexAttribute],
+    bias: wgpu::DepthBiasState,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -547,7 +561,7 @@ fn depth_only_pipeline(
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: Default::default(),
-            bias: Default::default(),
+            bias,
         }),
         multisample: Default::default(),
         fragment: None,

@@ -1,7 +1,8 @@
 //! The side accents cast soft shadows: a wall behind an obstacle is darker
 //! where the obstacle hides a side lamp, unless shadows are off. In turbid
 //! water the beams show as light scattered along the view ray, and the low
-//! preset does without them.
+//! preset does without them. A surface the lamps light at a grazing angle
+//! does not shadow itself (no acne).
 
 use glam::Vec3;
 use roview_render::{Lamp, Material, Quality, RenderScene, Renderer, box_render_mesh};
@@ -115,4 +116,60 @@ fn beams_scatter_forward_not_back() {
         toward > 3.0 * away,
         "forward scatter {toward:.4} against backscatter {away:.4}"
     );
+}
+
+/// A hull's bottom the lamps light at a grazing angle has nothing between
+/// it and them, so shadows on or off it is lit the same: no acne (the
+/// dark stripes a texel apart that a shadow map's own depth steps cast on
+/// the surface that drew it, where the depth bias is smaller than the
+/// surface's depth slope across a texel). Seen on the tug's bilge under
+/// the lamps at a metre, in stripes across the whole picture at the low
+/// preset (256² map, one hard tap) and finer at medium.
+#[test]
+fn plating_lit_at_a_grazing_angle_casts_no_shadow_on_itself() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    for quality in [Quality::Low, Quality::Medium] {
+        let lit = |shadows: bool| {
+            let mut scene = RenderScene::open_water(25.0);
+            scene.daylight = 0.02;
+            scene.quality = quality;
+            scene.shadows = shadows;
+            scene.post = false;
+            let c = scene.camera.position;
+            // A flat bottom 0.25 m over the camera, which looks ahead and
+            // 8.5° up: lit and seen a few degrees to 25° off the plating.
+            scene.meshes = vec![box_render_mesh(
+                c + Vec3::new(0.0, 0.35, -4.0),
+                Vec3::new(4.0, 0.1, 4.0),
+                Material::PaintedSteel,
+            )];
+            let forward = Vec3::new(0.0, 0.15, -1.0).normalize();
+            scene.camera.forward = forward;
+            scene.mount_lamp_rig(c, forward);
+            r.render_display(&scene, 256, 144).unwrap().rgba
+        };
+        let (on, off) = (lit(true), lit(false));
+        // The plating's pixels (the upper half of the picture) the lamps
+        // light.
+        let grey = |p: &[u8]| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
+        let d: Vec<f32> = on
+            .chunks(4)
+            .zip(off.chunks(4))
+            .take(256 * 60)
+            .filter(|(_, b)| grey(b) > 20.0)
+            .map(|(a, b)| (grey(a) - grey(b)).abs())
+            .collect();
+        assert!(
+            d.len() > 256 * 30,
+            "{quality:?}: the plating fills {} px",
+            d.len()
+        );
+        let mean = d.iter().sum::<f32>() / d.len() as f32;
+        let dark = d.iter().filter(|&&x| x > 8.0).count() as f32 / d.len() as f32;
+        assert!(
+            mean < 1.0 && dark < 0.01,
+            "{quality:?}: shadows on against off, mean {mean:.2} grey levels, {:.1}% of pixels 8 or more darker",
+            100.0 * dark
+        );
+    }
 }
