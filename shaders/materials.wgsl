@@ -141,6 +141,36 @@ fn bead_slope(o: f32) -> f32 {
     return -0.003 * PI / BEAD_M * sin(2.0 * PI * o / BEAD_M) * 8.0;
 }
 
+// The paint at height `h` above the sea on a face turned `n`, in its
+// `tone`: the zone's colour and roughness.
+struct Paint {
+    albedo: vec3<f32>,
+    roughness: f32,
+};
+
+fn paint(h: f32, n: vec3<f32>, c: Chart, tone: f32) -> Paint {
+    var p: Paint;
+    if (h > 0.0 && n.y > 0.6) {
+        // The deck: green-grey deck paint.
+        p.albedo = vec3<f32>(0.15, 0.18, 0.14) * tone;
+        p.roughness = 0.8;
+    } else if (h > 0.3) {
+        // Topsides: black enamel, glossier than the antifouling.
+        p.albedo = vec3<f32>(0.035, 0.036, 0.04) * tone;
+        p.roughness = 0.42;
+    } else if (h > -0.45) {
+        // The boot-top: a black band through the waterline.
+        p.albedo = vec3<f32>(0.045, 0.045, 0.045) * tone;
+        p.roughness = 0.55;
+    } else {
+        // Antifouling: a chalky brick red, leached paler in patches.
+        let leach = smoothstep(0.5, 0.85, fbm2_q(c.uv * 0.55 + 5.0));
+        p.albedo = mix(vec3<f32>(0.40, 0.085, 0.06), vec3<f32>(0.43, 0.15, 0.11), leach) * tone;
+        p.roughness = 0.82;
+    }
+    return p;
+}
+
 fn hull_plating(world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32, fp: f32) -> Surface {
     var out: Surface;
     out.emission = vec3<f32>(0.0);
@@ -169,26 +199,9 @@ fn hull_plating(world: vec3<f32>, n: vec3<f32>, c: Chart, niche: f32, fp: f32) -
     let runs = (fine_noise2(vec2<f32>(c.uv.x * 26.0, c.uv.y * 0.9)) - 0.5) * noise_detail(26.0, fp);
     let grain = (fine_noise2(c.uv * 95.0) - 0.5) * noise_detail(95.0, fp) + (fine_noise2(c.uv * 23.0 + 3.3) - 0.5) * noise_detail(23.0, fp);
     let tone = 1.0 + 0.35 * mottle + 0.12 * (s.plate - 0.5) + 0.12 * runs + 0.35 * grain;
-    var albedo: vec3<f32>;
-    var rough = 0.75;
-    if (h > 0.0 && n.y > 0.6) {
-        // The deck: green-grey deck paint.
-        albedo = vec3<f32>(0.15, 0.18, 0.14) * tone;
-        rough = 0.8;
-    } else if (h > 0.3) {
-        // Topsides: black enamel, glossier than the antifouling.
-        albedo = vec3<f32>(0.035, 0.036, 0.04) * tone;
-        rough = 0.42;
-    } else if (h > -0.45) {
-        // The boot-top: a black band through the waterline.
-        albedo = vec3<f32>(0.045, 0.045, 0.045) * tone;
-        rough = 0.55;
-    } else {
-        // Antifouling: a chalky brick red, leached paler in patches.
-        let leach = smoothstep(0.5, 0.85, fbm2_q(c.uv * 0.55 + 5.0));
-        albedo = mix(vec3<f32>(0.40, 0.085, 0.06), vec3<f32>(0.43, 0.15, 0.11), leach) * tone;
-        rough = 0.82;
-    }
+    let zone = paint(h, n, c, tone);
+    var albedo = zone.albedo;
+    let rough = zone.roughness;
     // Weld beads: rougher, darker and touched with rust.
     albedo = mix(albedo, albedo * 0.6 + vec3<f32>(0.035, 0.014, 0.004), bead * beads);
     // Wear: scraped to the grey primer, and through it to rusting steel,
@@ -551,6 +564,26 @@ fn seabed(world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
 // lime stains run down from them, and a band of green-black algae and
 // weed through the tidal range with barnacles in it.
 
+// The concrete's weathering over its albedo `a` at height `h` above the
+// sea: stains run down from the joints; through the tidal band and the
+// wet wall below it an algae film, weed and barnacles (`crust`, their
+// share), thinning with depth.
+struct Weathered {
+    albedo: vec3<f32>,
+    crust: f32,
+};
+
+fn weathered_concrete(a: vec3<f32>, c: Chart, h: f32) -> Weathered {
+    var w: Weathered;
+    let stain = smoothstep(0.5, 0.8, noise2(vec2<f32>(c.uv.x * 14.0, c.uv.y * 0.6))) * exp(-abs(fract(c.uv.y / 1.2) * 1.2) / 0.8);
+    w.albedo = mix(a, vec3<f32>(0.3, 0.22, 0.15), 0.5 * stain);
+    let wet = smoothstep(0.6, 0.0, h);
+    let algae = wet * smoothstep(-4.0, -0.5, h) * (0.55 + 0.45 * fbm2_q(c.uv * vec2<f32>(1.5, 3.0)));
+    w.albedo = mix(w.albedo, mix(vec3<f32>(0.06, 0.08, 0.04), vec3<f32>(0.14, 0.14, 0.06), noise2(c.uv * 2.0)), algae);
+    w.crust = smoothstep(0.55, 0.7, noise2(c.uv * 9.0)) * wet * smoothstep(-2.5, -0.3, h) * (1.0 - step(0.2, h));
+    return w;
+}
+
 fn concrete(world: vec3<f32>, n: vec3<f32>, c: Chart, fp: f32) -> Surface {
     var out: Surface;
     out.emission = vec3<f32>(0.0);
@@ -568,17 +601,10 @@ fn concrete(world: vec3<f32>, n: vec3<f32>, c: Chart, fp: f32) -> Surface {
     slope.y += select(0.0, sign(jv) * 0.8, abs(jv) < 0.014) * detail(0.02, fp);
     slope.x += select(0.0, sign(ju) * 0.8, abs(ju) < 0.014) * detail(0.02, fp);
     albedo *= 1.0 - 0.35 * joint;
-    // Stains run down from the joints.
-    let stain = smoothstep(0.5, 0.8, noise2(vec2<f32>(c.uv.x * 14.0, c.uv.y * 0.6))) * exp(-abs(fract(c.uv.y / 1.2) * 1.2) / 0.8);
-    albedo = mix(albedo, vec3<f32>(0.3, 0.22, 0.15), 0.5 * stain);
-    // The tidal band and the wet wall below it: algae film, weed and
-    // barnacles, thinning with depth.
-    let wet = smoothstep(0.6, 0.0, h);
-    let algae = wet * smoothstep(-4.0, -0.5, h) * (0.55 + 0.45 * fbm2_q(c.uv * vec2<f32>(1.5, 3.0)));
-    albedo = mix(albedo, mix(vec3<f32>(0.06, 0.08, 0.04), vec3<f32>(0.14, 0.14, 0.06), noise2(c.uv * 2.0)), algae);
-    let crust = smoothstep(0.55, 0.7, noise2(c.uv * 9.0)) * wet * smoothstep(-2.5, -0.3, h) * (1.0 - step(0.2, h));
+    let w = weathered_concrete(albedo, c, h);
+    let crust = w.crust;
     var s: Surface;
-    s.albedo = albedo;
+    s.albedo = w.albedo;
     s.normal = tilt(n, c, slope);
     s.roughness = 0.92;
     s.specular = 1.0;
@@ -677,21 +703,9 @@ fn far_hull_plating(s0: Surface, world: vec3<f32>, n: vec3<f32>, c: Chart, niche
     let h = world.y - frame.attenuation.w;
     let s = seams(c);
     let tone = 1.0 + 0.35 * (fbm2_q(c.uv * vec2<f32>(0.9, 1.4)) - 0.5) + 0.12 * (s.plate - 0.5);
-    var albedo: vec3<f32>;
-    if (h > 0.0 && n.y > 0.6) {
-        albedo = vec3<f32>(0.15, 0.18, 0.14) * tone;
-        out.roughness = 0.8;
-    } else if (h > 0.3) {
-        albedo = vec3<f32>(0.035, 0.036, 0.04) * tone;
-        out.roughness = 0.42;
-    } else if (h > -0.45) {
-        albedo = vec3<f32>(0.045, 0.045, 0.045) * tone;
-        out.roughness = 0.55;
-    } else {
-        let leach = smoothstep(0.5, 0.85, fbm2_q(c.uv * 0.55 + 5.0));
-        albedo = mix(vec3<f32>(0.40, 0.085, 0.06), vec3<f32>(0.43, 0.15, 0.11), leach) * tone;
-        out.roughness = 0.82;
-    }
+    let zone = paint(h, n, c, tone);
+    var albedo = zone.albedo;
+    out.roughness = zone.roughness;
     // The scrapes near the waterline (their coarse noise; the fine one
     // at its mean, 0.5).
     let rub = smoothstep(1.3, 0.3, abs(h + 0.2)) * select(1.0, 0.0, n.y > 0.6);
@@ -723,14 +737,9 @@ fn far_seabed(s0: Surface, world: vec3<f32>) -> Surface {
 fn far_concrete(s0: Surface, world: vec3<f32>, c: Chart) -> Surface {
     var out = s0;
     let h = world.y - frame.attenuation.w;
-    var albedo = vec3<f32>(0.42, 0.41, 0.38) * (1.0 + 0.5 * (fbm2_q(c.uv * 0.8) - 0.5));
-    let stain = smoothstep(0.5, 0.8, noise2(vec2<f32>(c.uv.x * 14.0, c.uv.y * 0.6))) * exp(-abs(fract(c.uv.y / 1.2) * 1.2) / 0.8);
-    albedo = mix(albedo, vec3<f32>(0.3, 0.22, 0.15), 0.5 * stain);
-    let wet = smoothstep(0.6, 0.0, h);
-    let algae = wet * smoothstep(-4.0, -0.5, h) * (0.55 + 0.45 * fbm2_q(c.uv * vec2<f32>(1.5, 3.0)));
-    albedo = mix(albedo, mix(vec3<f32>(0.06, 0.08, 0.04), vec3<f32>(0.14, 0.14, 0.06), noise2(c.uv * 2.0)), algae);
-    let crust = smoothstep(0.55, 0.7, noise2(c.uv * 9.0)) * wet * smoothstep(-2.5, -0.3, h) * (1.0 - step(0.2, h));
-    out.albedo = albedo;
+    let w = weathered_concrete(vec3<f32>(0.42, 0.41, 0.38) * (1.0 + 0.5 * (fbm2_q(c.uv * 0.8) - 0.5)), c, h);
+    let crust = w.crust;
+    out.albedo = w.albedo;
     out.roughness = 0.92;
     let b = far_barnacles(out, 0.7);
     out.albedo = mix(out.albedo, b.albedo, crust);
