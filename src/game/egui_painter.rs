@@ -5,8 +5,12 @@
 //! runs every branch under a lane mask, integer divisions and all, which
 //! cost ~8 ms of a 1280×720 frame for panels a GPU draws in microseconds.
 //! This painter's shader (`hud.wgsl`) is one bilinear tap times the vertex
-//! colour. Textures, clip rectangles and blending are egui's contract:
-//! premultiplied sRGB-encoded colours, `One, OneMinusSrcAlpha`.
+//! colour, and the triangles egui fills with plain colour (its font
+//! atlas's white texel at every corner: panels, bars, rules) go to a
+//! second pipeline without the tap, which on lavapipe was half the HUD's
+//! cost for the same pixels. Textures, clip rectangles and blending are
+//! egui's contract: premultiplied sRGB-encoded colours,
+//! `One, OneMinusSrcAlpha`.
 
 use std::collections::HashMap;
 
@@ -55,18 +59,25 @@ impl Kept {
     }
 }
 
-/// A mesh's place in the frame's buffers and its clip, in pixels.
+/// A run of a mesh's triangles in the frame's buffers and its clip, in
+/// pixels; `solid`: every corner on the font atlas's white texel, so the
+/// tap would read 1 (drawn without it).
 struct Draw {
     texture: egui::TextureId,
     indices: std::ops::Range<u32>,
     base_vertex: i32,
     scissor: [u32; 4],
+    solid: bool,
 }
 
 /// The painter for one target format.
 pub struct EguiPainter {
     format: wgpu::TextureFormat,
     pipeline: wgpu::RenderPipeline,
+    /// For the solid runs (`fs_hud_solid`).
+    solid_pipeline: wgpu::RenderPipeline,
+    /// Whether solid runs use it (tests compare with every run tapped).
+    solid_fills: bool,
     screen: wgpu::Buffer,
     screen_group: wgpu::BindGroup,
     texture_layout: wgpu::BindGroupLayout,
@@ -99,7 +110,8 @@ impl EguiPainter {
             bind_group_layouts: &[Some(&screen_layout), Some(&texture_layout)],
             immediate_size: 0,
         });
-        let pipeline = hud_pipeline(device, &layout, &module, format);
+        let pipeline = hud_pipeline(device, &layout, (&module, "fs_hud"), format);
+        let solid_pipeline = hud_pipeline(device, &layout, (&module, "fs_hud_solid"), format);
         let screen = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("hud screen"),
             size: 16,
@@ -117,6 +129,8 @@ impl EguiPainter {
         Self {
             format,
             pipeline,
+            solid_pipeline,
+            solid_fills: true,
             screen,
             screen_group,
             texture_layout,
@@ -264,14 +278,23 @@ impl EguiPainter {
             let vertices = self.vertices.write(device, queue, &vertex_bytes);
             let indices = self.indices.write(device, queue, &index_bytes);
             let mut pass = overlay_pass(&mut encoder, view);
-            pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.screen_group, &[]);
             pass.set_vertex_buffer(0, vertices.slice(..));
             pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+            let mut solid_now = None;
             for d in &draws {
                 let Some(texture) = self.textures.get(&d.texture) else {
                     continue;
                 };
+                let solid = d.solid && self.solid_fills;
+                if solid_now != Some(solid) {
+                    pass.set_pipeline(if solid {
+                        &self.solid_pipeline
+                    } else {
+                        &self.pipeline
+                    });
+                    solid_now = Some(solid);
+                }
                 let [x, y, w, h] = d.scissor;
                 pass.set_scissor_rect(x, y, w, h);
                 pass.set_bind_group(1, &texture.group, &[]);
@@ -334,17 +357,42 @@ fn pack(
         for i in &mesh.indices {
             indices.extend_from_slice(&i.to_le_bytes());
         }
-        let n = mesh.indices.len() as u32;
-        draws.push(Draw {
-            texture: mesh.texture_id,
-            indices: index_count..index_count + n,
-            base_vertex: vertex_count as i32,
-            scissor,
-        });
-        index_count += n;
+        let font = mesh.texture_id == egui::TextureId::default();
+        for (run, solid) in solid_runs(mesh, font) {
+            draws.push(Draw {
+                texture: mesh.texture_id,
+                indices: index_count + run.start..index_count + run.end,
+                base_vertex: vertex_count as i32,
+                scissor,
+                solid,
+            });
+        }
+        index_count += mesh.indices.len() as u32;
         vertex_count += mesh.vertices.len() as u32;
     }
     (vertices, indices, draws)
+}
+
+/// A mesh's index runs in paint order, each solid (every corner of every
+/// triangle on the font atlas's white texel, `epaint::WHITE_UV`, where
+/// the atlas is the mesh's texture) or not.
+fn solid_runs(mesh: &egui::Mesh, font: bool) -> Vec<(std::ops::Range<u32>, bool)> {
+    let white = |i: &u32| {
+        mesh.vertices
+            .get(*i as usize)
+            .is_some_and(|v| v.uv == egui::epaint::WHITE_UV)
+    };
+    let mut runs: Vec<(std::ops::Range<u32>, bool)> = Vec::new();
+    for (k, t) in mesh.indices.chunks(3).enumerate() {
+        let solid = font && t.iter().all(white);
+        let at = 3 * k as u32;
+        let end = at + t.len() as u32;
+        match runs.last_mut() {
+            Some((run, s)) if *s == solid => run.end = end,
+            _ => runs.push((at..end, solid)),
+        }
+    }
+    runs
 }
 
 /// A clip rectangle in points as a scissor in pixels inside the target
@@ -359,7 +407,7 @@ fn scissor_px(clip: egui::Rect, pixels_per_point: f32, (w, h): (u32, u32)) -> Op
 fn hud_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
+    (module, fs): (&wgpu::ShaderModule, &str),
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
     let attributes = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4];
@@ -383,7 +431,7 @@ fn hud_pipeline(
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module,
-            entry_point: Some("fs_hud"),
+            entry_point: Some(fs),
             compilation_options: wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 ..Default::default()
@@ -541,6 +589,61 @@ mod tests {
             .get_mapped_range()
             .expect("mapped")
             .to_vec()
+    }
+
+    /// The plain fills drawn without the texture tap give the picture the
+    /// tap gives, bit for bit (the white texel reads exactly 1), and they
+    /// are most of the UI's triangles; the runs keep egui's paint order
+    /// and cover every index once.
+    #[test]
+    fn plain_fills_drawn_without_the_tap_are_the_same_picture() {
+        let renderer = roview_render::Renderer::new_headless().expect("an adapter");
+        let gpu = renderer.device();
+        let (device, queue) = gpu;
+        let (primitives, deltas) = ui_frames();
+        let mut pictures = Vec::new();
+        for format in [
+            wgpu::TextureFormat::Rgba8Unorm,
+            wgpu::TextureFormat::Rgba8UnormSrgb,
+        ] {
+            let draw = |solid_fills: bool| {
+                painted(gpu, &target(device, format), |view| {
+                    let mut p = EguiPainter::new(device, format);
+                    p.solid_fills = solid_fills;
+                    for d in &deltas {
+                        for (id, set) in &d.set {
+                            for delta in set {
+                                p.update_texture(device, queue, *id, delta);
+                            }
+                        }
+                    }
+                    p.paint(gpu, view, SIZE, 1.0, &primitives);
+                })
+            };
+            pictures.push((format, draw(true), draw(false)));
+        }
+        deltas.into_iter().for_each(|mut d| d.clear());
+        for (format, without_tap, with_tap) in pictures {
+            assert!(without_tap == with_tap, "{format:?}: the pictures differ");
+        }
+        let (mut solid, mut all) = (0, 0);
+        for p in &primitives {
+            let egui::epaint::Primitive::Mesh(mesh) = &p.primitive else {
+                continue;
+            };
+            let runs = solid_runs(mesh, mesh.texture_id == egui::TextureId::default());
+            let mut at = 0;
+            for (run, is_solid) in &runs {
+                assert_eq!(run.start, at, "runs in order, without gaps");
+                at = run.end;
+                all += run.len();
+                if *is_solid {
+                    solid += run.len();
+                }
+            }
+            assert_eq!(at as usize, mesh.indices.len());
+        }
+        assert!(solid * 2 > all, "plain fills {solid} of {all} indices");
     }
 
     /// The product's painter against egui's own (dithering off, so both

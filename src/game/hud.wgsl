@@ -1,6 +1,7 @@
 // The HUD's egui meshes (egui_painter.rs): positions in points, egui's
 // premultiplied sRGB-encoded vertex colours and textures, multiplied and
-// blended premultiplied. One bilinear tap and one multiply: on a software
+// blended premultiplied. One bilinear tap and one multiply (none for the
+// plain fills, fs_hud_solid): on a software
 // rasteriser every branch of a shader costs in full under a lane mask, so
 // the target's encoding is a pipeline constant, not a branch.
 
@@ -40,11 +41,23 @@ fn linear_of(encoded: vec3<f32>) -> vec3<f32> {
     return select(hi, lo, encoded <= vec3<f32>(0.04045));
 }
 
-@fragment
-fn fs_hud(v: HudOut) -> @location(0) vec4<f32> {
-    let c = v.colour * textureSample(image, image_sampler, v.uv);
+// The target's encoding of a premultiplied sRGB-encoded colour.
+fn encoded_for_target(c: vec4<f32>) -> vec4<f32> {
     if (LINEAR_TARGET) {
         return vec4<f32>(linear_of(c.rgb), c.a);
     }
     return c;
+}
+
+@fragment
+fn fs_hud(v: HudOut) -> @location(0) vec4<f32> {
+    return encoded_for_target(v.colour * textureSample(image, image_sampler, v.uv));
+}
+
+// Triangles egui fills with plain colour (their texture coordinates on
+// the font atlas's white texel, where the tap reads exactly 1): the
+// colour alone, without the tap.
+@fragment
+fn fs_hud_solid(v: HudOut) -> @location(0) vec4<f32> {
+    return encoded_for_target(v.colour);
 }
