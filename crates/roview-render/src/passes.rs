@@ -362,7 +362,7 @@ impl Renderer {
     /// which it builds at the first draw, by drawing each case once into
     /// a small target (and baking the daylight field once). A dive then
     /// starts after this instead of freezing in its first seconds (each
-    /// scene pipeline costs ~80 ms to make on lavapipe, there are 30, and
+    /// scene pipeline costs ~80 ms to make on lavapipe, a dive needs 23, and
     /// the first draw with one costs as much again). The auto exposure
     /// meters a channel of its own here, so no camera's exposure moves.
     pub fn warm_up(&self, scene: &RenderScene, format: wgpu::TextureFormat) {
@@ -952,7 +952,7 @@ impl Renderer {
         let size = if shadows { map_size } else { 1 };
         let maps = res.shadow_maps(size);
         // Shadow shafts in the water (the beams sample the maps along the
-        // view rays, frame_pipelines).
+        // view rays, `FrameKeys::of`).
         let shafts = v
             .water_pass(scene.shadows && pcf >= 2)
             .is_some_and(|k| k.shadowed);
