@@ -362,7 +362,7 @@ impl Renderer {
     /// which it builds at the first draw, by drawing each case once into
     /// a small target (and baking the daylight field once). A dive then
     /// starts after this instead of freezing in its first seconds (each
-    /// scene pipeline costs ~80 ms to make on lavapipe, a dive needs 23, and
+    /// scene pipeline costs ~80 ms to make on lavapipe, a dive needs 18, and
     /// the first draw with one costs as much again). The auto exposure
     /// meters a channel of its own here, so no camera's exposure moves.
     pub fn warm_up(&self, scene: &RenderScene, format: wgpu::TextureFormat) {
