@@ -1,8 +1,11 @@
 //! The game loop as the trainee runs it: frame time of the full
 //! loop (fixed sim steps + the renderer on the window's surface + the egui
-//! HUD) at 1280×720 at the low and medium presets
+//! HUD) at 1280×720 at the low and medium presets, as shipped (the dynamic
+//! resolution holding 30 fps: the share of the preset's resolution it
+//! drew at is printed) and at the preset's fixed resolution
 //! (`ROVIEW_GAME_LOOP_SIZE=1920x1080 ROVIEW_GAME_LOOP_PRESETS=low,medium,high`
-//! for another size and presets), and startup time to the first menu frame (target
+//! for another size and presets, `ROVIEW_GAME_LOOP_FIXED=0` without the
+//! fixed-resolution rows), and startup time to the first menu frame (target
 //! ≤ 2 s after the build). Each sample launches the real `roview` binary in
 //! a virtual X server (`xvfb-run`) on whatever adapter the machine has
 //! (lavapipe here), with vsync off so frames are not held to a display,
@@ -16,8 +19,9 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-/// One launch: (mean dive frame ms, first frame ms).
-fn launch(home: &Path, args: &[&str]) -> Option<(f64, f64)> {
+/// One launch: (mean dive frame ms, first frame ms, % of the preset's
+/// resolution).
+fn launch(home: &Path, args: &[&str]) -> Option<(f64, f64, f64)> {
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1920x1080x24"])
         .arg(env!("CARGO_BIN_EXE_roview"))
@@ -39,7 +43,8 @@ fn launch(home: &Path, args: &[&str]) -> Option<(f64, f64)> {
     };
     let first = number_after("first frame after")?;
     let frame = number_after("mean frame").unwrap_or(f64::NAN);
-    Some((frame, first))
+    let scale = number_after("ms (sim + render + HUD), at").unwrap_or(f64::NAN);
+    Some((frame, first, scale))
 }
 
 fn game_loop(c: &mut Criterion) {
@@ -59,11 +64,20 @@ fn game_loop(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(1));
     group.warm_up_time(Duration::from_millis(1));
     let mut summary = Vec::new();
-    for quality in presets.split(',').map(str::trim).filter(|q| !q.is_empty()) {
+    // The fixed-resolution rows too, unless `ROVIEW_GAME_LOOP_FIXED=0`
+    // (the GPU script: a GPU holds the rate at full resolution anyway).
+    let fixed_too = std::env::var("ROVIEW_GAME_LOOP_FIXED").map_or(true, |v| v != "0");
+    let runs = presets
+        .split(',')
+        .map(str::trim)
+        .filter(|q| !q.is_empty())
+        .flat_map(|q| [(q, true), (q, false)])
+        .filter(|&(_, dynamic)| dynamic || fixed_too);
+    for (quality, dynamic) in runs {
         // Vsync off: measure the loop, not the display's refresh.
         std::fs::write(
             home.path().join("config/settings.toml"),
-            format!("vsync = false\nquality = \"{quality}\"\n"),
+            format!("vsync = false\nquality = \"{quality}\"\ndynamic_resolution = {dynamic}\n"),
         )
         .expect("settings");
         let scenario = home.path().join(format!("dive-{quality}.toml"));
@@ -85,28 +99,37 @@ fn game_loop(c: &mut Criterion) {
             &size,
         ];
         let mut frames = Vec::new();
-        group.bench_function(format!("dive frame {size} {quality}"), |b| {
+        let mut scales = Vec::new();
+        let name = if dynamic {
+            format!("dive frame {size} {quality}")
+        } else {
+            format!("dive frame {size} {quality} fixed resolution")
+        };
+        group.bench_function(&name, |b| {
             b.iter_custom(|iters| {
-                let (frame_ms, _) = launch(home.path(), &dive_args).unwrap_or((f64::NAN, f64::NAN));
+                let (frame_ms, _, scale) =
+                    launch(home.path(), &dive_args).unwrap_or((f64::NAN, f64::NAN, f64::NAN));
                 frames.push(frame_ms);
+                scales.push(scale);
                 Duration::from_secs_f64(frame_ms.max(0.0) / 1e3) * iters as u32
             })
         });
-        summary.push((quality.to_owned(), median(&mut frames)));
+        summary.push((name, median(&mut frames), median(&mut scales)));
     }
     let menu_args = ["--quit-after-s", "1", "--size", size.as_str()];
     let mut startups = Vec::new();
     group.bench_function("startup to the menu", |b| {
         b.iter_custom(|iters| {
-            let (_, first_ms) = launch(home.path(), &menu_args).unwrap_or((f64::NAN, f64::NAN));
+            let (_, first_ms, _) =
+                launch(home.path(), &menu_args).unwrap_or((f64::NAN, f64::NAN, f64::NAN));
             startups.push(first_ms);
             Duration::from_secs_f64(first_ms.max(0.0) / 1e3) * iters as u32
         })
     });
     group.finish();
-    for (quality, frame) in summary {
+    for (name, frame, scale) in summary {
         println!(
-            "game loop at {size} ({quality}): {frame:.1} ms a frame ({:.1} fps)",
+            "{name}: {frame:.1} ms a frame ({:.1} fps) at {scale:.0}% of the preset's resolution",
             1e3 / frame
         );
     }

@@ -48,14 +48,14 @@ awk '
 
 game="$probe/game.txt"
 if command -v xvfb-run >/dev/null; then
-  ROVIEW_GAME_LOOP_SIZE=1920x1080 ROVIEW_GAME_LOOP_PRESETS=low,medium,high \
+  ROVIEW_GAME_LOOP_SIZE=1920x1080 ROVIEW_GAME_LOOP_PRESETS=low,medium,high ROVIEW_GAME_LOOP_FIXED=0 \
     timeout 330 cargo bench --locked --bench game_loop 2>&1 | tee "$game" >/dev/null || true
   echo
   echo "### game_loop at 1920x1080 on $machine"
   echo
-  echo "| preset | frame | fps |"
-  echo "|---|---|---|"
-  sed -n 's/^game loop at 1920x1080 (\([a-z]*\)): \([0-9.]*\) ms a frame (\([0-9.]*\) fps)/| \1 | \2 ms | \3 |/p' "$game"
+  echo "| preset | frame | fps | resolution |"
+  echo "|---|---|---|---|"
+  sed -n 's/^dive frame 1920x1080 \([a-z]*\): \([0-9.]*\) ms a frame (\([0-9.]*\) fps) at \([0-9]*\)%.*/| \1 | \2 ms | \3 | \4% of the preset'"'"'s |/p' "$game"
 else
   echo "gpu-bench: xvfb-run missing; the game loop row is skipped"
 fi

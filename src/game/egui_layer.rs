@@ -72,8 +72,7 @@ impl EguiLayer {
     /// Paints the last UI output over `view` (the renderer's overlay).
     pub fn paint(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+        (device, queue, encoder): (&wgpu::Device, &wgpu::Queue, &mut wgpu::CommandEncoder),
         view: &wgpu::TextureView,
         format: wgpu::TextureFormat,
         (width, height): (u32, u32),
@@ -96,7 +95,7 @@ impl EguiLayer {
             }
         }
         painter.paint(
-            (device, queue),
+            (device, queue, encoder),
             view,
             (width, height),
             pixels_per_point,

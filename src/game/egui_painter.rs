@@ -251,11 +251,11 @@ impl EguiPainter {
     }
 
     /// Draws `primitives` (egui's tessellation at `pixels_per_point`) over
-    /// `view`, `width × height` pixels, keeping what is under them, and
-    /// submits.
+    /// `view`, `width × height` pixels, keeping what is under them, into
+    /// `encoder` (the frame's: the caller submits).
     pub fn paint(
         &mut self,
-        (device, queue): (&wgpu::Device, &wgpu::Queue),
+        (device, queue, encoder): (&wgpu::Device, &wgpu::Queue, &mut wgpu::CommandEncoder),
         view: &wgpu::TextureView,
         (width, height): (u32, u32),
         pixels_per_point: f32,
@@ -271,13 +271,10 @@ impl EguiPainter {
         ];
         let points: Vec<u8> = points.iter().flat_map(|v| v.to_le_bytes()).collect();
         queue.write_buffer(&self.screen, 0, &points);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("egui"),
-        });
         if !draws.is_empty() {
             let vertices = self.vertices.write(device, queue, &vertex_bytes);
             let indices = self.indices.write(device, queue, &index_bytes);
-            let mut pass = overlay_pass(&mut encoder, view);
+            let mut pass = overlay_pass(encoder, view);
             pass.set_bind_group(0, &self.screen_group, &[]);
             pass.set_vertex_buffer(0, vertices.slice(..));
             pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -301,7 +298,6 @@ impl EguiPainter {
                 pass.draw_indexed(d.indices.clone(), d.base_vertex, 0..1);
             }
         }
-        queue.submit([encoder.finish()]);
     }
 }
 
@@ -527,7 +523,7 @@ mod tests {
     fn painted(
         (device, queue): (&wgpu::Device, &wgpu::Queue),
         texture: &wgpu::Texture,
-        paint: impl FnOnce(&wgpu::TextureView),
+        paint: impl FnOnce(&mut wgpu::CommandEncoder, &wgpu::TextureView),
     ) -> Vec<u8> {
         let view = texture.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -553,7 +549,9 @@ mod tests {
             multiview_mask: None,
         });
         queue.submit([encoder.finish()]);
-        paint(&view);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        paint(&mut encoder, &view);
+        queue.submit([encoder.finish()]);
         let bytes = u64::from(SIZE.0 * SIZE.1 * 4);
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: None,
@@ -607,7 +605,7 @@ mod tests {
             wgpu::TextureFormat::Rgba8UnormSrgb,
         ] {
             let draw = |solid_fills: bool| {
-                painted(gpu, &target(device, format), |view| {
+                painted(gpu, &target(device, format), |encoder, view| {
                     let mut p = EguiPainter::new(device, format);
                     p.solid_fills = solid_fills;
                     for d in &deltas {
@@ -617,7 +615,7 @@ mod tests {
                             }
                         }
                     }
-                    p.paint(gpu, view, SIZE, 1.0, &primitives);
+                    p.paint((device, queue, encoder), view, SIZE, 1.0, &primitives);
                 })
             };
             pictures.push((format, draw(true), draw(false)));
@@ -665,7 +663,7 @@ mod tests {
             wgpu::TextureFormat::Rgba8Unorm,
             wgpu::TextureFormat::Rgba8UnormSrgb,
         ] {
-            let ours = painted(gpu, &target(device, format), |view| {
+            let ours = painted(gpu, &target(device, format), |encoder, view| {
                 let mut p = EguiPainter::new(device, format);
                 for d in &deltas {
                     for (id, set) in &d.set {
@@ -674,9 +672,9 @@ mod tests {
                         }
                     }
                 }
-                p.paint(gpu, view, SIZE, ppp, &primitives);
+                p.paint((device, queue, encoder), view, SIZE, ppp, &primitives);
             });
-            let reference = painted(gpu, &target(device, format), |view| {
+            let reference = painted(gpu, &target(device, format), |encoder, view| {
                 let options = egui_wgpu::RendererOptions {
                     dithering: false,
                     ..Default::default()
@@ -693,15 +691,13 @@ mod tests {
                     size_in_pixels: [SIZE.0, SIZE.1],
                     pixels_per_point: ppp,
                 };
-                let mut encoder = device.create_command_encoder(&Default::default());
-                let extra = r.update_buffers(device, queue, &mut encoder, &primitives, &screen);
-                {
-                    let pass = overlay_pass(&mut encoder, view);
-                    r.render(&mut pass.forget_lifetime(), &primitives, &screen);
-                }
-                queue.submit(extra.into_iter().chain([encoder.finish()]));
+                // egui's own buffers' commands go before the frame's.
+                let extra = r.update_buffers(device, queue, encoder, &primitives, &screen);
+                queue.submit(extra);
+                let pass = overlay_pass(encoder, view);
+                r.render(&mut pass.forget_lifetime(), &primitives, &screen);
             });
-            let background = painted(gpu, &target(device, format), |_| {});
+            let background = painted(gpu, &target(device, format), |_, _| {});
             let worst = ours
                 .iter()
                 .zip(&reference)

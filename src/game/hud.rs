@@ -252,6 +252,10 @@ pub fn settings_panel(ctx: &egui::Context, settings: &mut Settings, audio: bool)
                 }
             });
             ui.checkbox(&mut settings.vsync, "Vertical sync");
+            ui.checkbox(
+                &mut settings.dynamic_resolution,
+                "Hold 30 fps (a softer picture while the machine falls behind)",
+            );
             ui.checkbox(&mut settings.fullscreen, "Fullscreen (F11)");
             ui.add_space(6.0);
             ui.label(RichText::new("Controls").strong());

@@ -29,7 +29,9 @@ use roview_game::{
     Action, DiveDirs, InputEvent, InputMapper, ResultsView, Screen, ScreenEvent, Screens, Settings,
     SettingsStore, Transition,
 };
-use roview_render::{Quality, RenderScene, View, WindowRenderer};
+use roview_render::{
+    HELD_FRAME_RATE_FPS, Quality, RenderScene, ResolutionGovernor, View, WindowRenderer,
+};
 use roview_sim::{Scenario, Sim};
 use roview_stream::Stream;
 use roview_vessel::VesselLibrary;
@@ -140,7 +142,12 @@ struct Game {
     last_frame: Option<Instant>,
     opened: Option<Instant>,
     first_frame: bool,
-    dive_frames: (u64, Duration),
+    /// Dive frames drawn, their time and the sum of their resolution
+    /// multipliers.
+    dive_frames: (u64, Duration, f64),
+    /// The dive's resolution (`settings.dynamic_resolution`), for the
+    /// preset it learnt the machine at.
+    resolution: (Quality, ResolutionGovernor),
     /// Where the dive frames' time went: sim steps, scene building, the
     /// HUD's UI pass, rendering and presenting (the egui paint included).
     stages: [Duration; 4],
@@ -214,7 +221,8 @@ pub fn run(args: GameArgs) -> Result<(), AppError> {
         last_frame: None,
         opened: None,
         first_frame: true,
-        dive_frames: (0, Duration::ZERO),
+        dive_frames: (0, Duration::ZERO, 0.0),
+        resolution: (Quality::Low, ResolutionGovernor::new(HELD_FRAME_RATE_FPS)),
         stages: [Duration::ZERO; 4],
         warned_at: None,
         quitting: false,
@@ -284,14 +292,15 @@ fn installed_vessels(
 }
 
 /// Logs the dive frames' mean time and its stages (the benches read it).
-fn log_dive_frames((n, total): (u64, Duration), stages: [Duration; 4]) {
+fn log_dive_frames((n, total, scales): (u64, Duration, f64), stages: [Duration; 4]) {
     if n == 0 {
         return;
     }
     let ms = |d: Duration| d.as_secs_f64() * 1e3 / n as f64;
     tracing::info!(
-        "dive frames: {n}, mean frame {:.1} ms (sim + render + HUD)",
-        ms(total)
+        "dive frames: {n}, mean frame {:.1} ms (sim + render + HUD), at {:.0}% of the preset's resolution",
+        ms(total),
+        100.0 * scales / n as f64
     );
     let [sim, scene, ui, present] = stages;
     tracing::info!(
@@ -661,6 +670,20 @@ impl Game {
         }
     }
 
+    /// The dive's resolution multiplier (`settings.dynamic_resolution`):
+    /// the governor's, which starts afresh for another preset; 1 outside
+    /// a dive and with the setting off.
+    fn resolution_scale(&mut self, quality: Quality) -> f32 {
+        let in_dive = matches!(self.screens.screen(), Screen::Dive { .. } | Screen::Results);
+        if !(self.settings.dynamic_resolution && in_dive && self.dive.is_some()) {
+            return 1.0;
+        }
+        if self.resolution.0 != quality {
+            self.resolution = (quality, ResolutionGovernor::new(HELD_FRAME_RATE_FPS));
+        }
+        self.resolution.1.scale()
+    }
+
     /// The menu's scene: an orbit above the water round the chosen vessel.
     fn fly_over_scene(&mut self, t_s: f64) -> Option<RenderScene> {
         if self
@@ -736,7 +759,7 @@ impl Game {
             _ => self.fly_over_scene(t_s),
         };
         let quit_now = self.args.quit_after_s.is_some_and(|q| t_s >= q);
-        let Some(scene) = scene else {
+        let Some(mut scene) = scene else {
             // Nothing to draw yet: still honour the quit timer, and keep
             // the loop waiting for the window rather than spinning.
             if quit_now {
@@ -747,6 +770,8 @@ impl Game {
             }
             return;
         };
+        scene.resolution_scale = self.resolution_scale(scene.quality);
+        let scene_scale = scene.resolution_scale;
         // The UI over it.
         marks[2] = Instant::now();
         let choice = self.ui(&scene);
@@ -760,12 +785,14 @@ impl Game {
         if let Some(Err(e)) = renderer.renderer.reload_if_changed() {
             tracing::warn!("shader reload failed, keeping the last good pipelines: {e}");
         }
-        let mut paint =
-            |device: &wgpu::Device,
-             queue: &wgpu::Queue,
-             view: &wgpu::TextureView,
-             format: wgpu::TextureFormat,
-             size: (u32, u32)| layer.paint(device, queue, view, format, size);
+        let mut paint = |device: &wgpu::Device,
+                         queue: &wgpu::Queue,
+                         encoder: &mut wgpu::CommandEncoder,
+                         view: &wgpu::TextureView,
+                         format: wgpu::TextureFormat,
+                         size: (u32, u32)| {
+            layer.paint((device, queue, encoder), view, format, size)
+        };
         if quit_now && self.args.screenshot.is_some() {
             let _ = renderer.read_next_frame();
         }
@@ -784,8 +811,11 @@ impl Game {
         }
         if matches!(self.screens.screen(), Screen::Dive { paused: false }) {
             marks[4] = Instant::now();
+            let took = now.elapsed();
             self.dive_frames.0 += 1;
-            self.dive_frames.1 += now.elapsed();
+            self.dive_frames.1 += took;
+            self.dive_frames.2 += f64::from(scene_scale);
+            self.resolution.1.observe(took.as_secs_f64() * 1e3);
             for (i, stage) in self.stages.iter_mut().enumerate() {
                 *stage += marks[i + 1] - marks[i];
             }

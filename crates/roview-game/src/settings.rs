@@ -93,6 +93,12 @@ pub struct Settings {
     pub quality: Quality,
     /// Wait for the display's refresh: on, so the GPU does not run flat out.
     pub vsync: bool,
+    /// Hold 30 frames a second in a dive by drawing the scene at down to
+    /// 0.6 of the preset's resolution while the machine falls behind
+    /// (`roview_render::resolution`): on, since the stick's feel needs the
+    /// frame rate more than the picture needs its last pixels; off draws
+    /// at the preset's resolution whatever the frame rate.
+    pub dynamic_resolution: bool,
     /// Start in fullscreen: off, so the first launch does not take over the
     /// screen.
     pub fullscreen: bool,
@@ -140,6 +146,7 @@ impl Default for Settings {
             current_kn: 0.2,
             quality: Quality::Medium,
             vsync: true,
+            dynamic_resolution: true,
             fullscreen: false,
             dead_zone: 0.1,
             squared_response: true,

@@ -91,7 +91,8 @@ impl Capture {
         // render call rewrites.
         renderer.queue.submit([encoder.finish()]);
         drop(res);
-        slot.start_map(tag);
+        slot.in_flight = Some((tag, Arc::new(AtomicU8::new(PENDING))));
+        slot.start_map();
         Ok(true)
     }
 
@@ -107,12 +108,33 @@ impl Capture {
         &mut self,
         renderer: &Renderer,
         frame: &wgpu::Texture,
-        (width, height): (u32, u32),
+        size: (u32, u32),
         tag: u64,
     ) -> Result<bool, RenderError> {
+        let mut encoder = renderer.device.create_command_encoder(&Default::default());
+        let Some(slot) = self.encode_copy(renderer, &mut encoder, frame, size, tag)? else {
+            return Ok(false);
+        };
+        renderer.queue.submit([encoder.finish()]);
+        self.start_copy(slot);
+        Ok(true)
+    }
+
+    /// The same into `encoder`, taking whatever `frame` holds at that
+    /// point of it: returns the slot, in flight from now, for
+    /// `start_copy` once the encoder is submitted (`None` when both slots
+    /// are busy).
+    pub fn encode_copy(
+        &mut self,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::Texture,
+        (width, height): (u32, u32),
+        tag: u64,
+    ) -> Result<Option<usize>, RenderError> {
         let device = &renderer.device;
         let Some(index) = self.free_slot(device, (width, height)) else {
-            return Ok(false);
+            return Ok(None);
         };
         // The frame's own encoding: sRGB frames are filtered in linear
         // light and encoded again on store; a plain 8-bit one is copied as
@@ -137,12 +159,18 @@ impl Capture {
                 &slot.resampled.insert((format, t)).1
             }
         };
-        let mut encoder = device.create_command_encoder(&Default::default());
-        resampler.encode(renderer, &mut encoder, frame, target);
-        slot.readback.copy_from(&mut encoder, target);
-        renderer.queue.submit([encoder.finish()]);
-        slot.start_map(tag);
-        Ok(true)
+        resampler.encode(renderer, encoder, frame, target);
+        slot.readback.copy_from(encoder, target);
+        slot.in_flight = Some((tag, Arc::new(AtomicU8::new(PENDING))));
+        Ok(Some(index))
+    }
+
+    /// Starts mapping the readback of `slot` (from `encode_copy`, its
+    /// encoder submitted).
+    pub fn start_copy(&mut self, slot: usize) {
+        if let Some(s) = self.slots.get_mut(slot) {
+            s.start_map();
+        }
     }
 
     /// A slot with nothing in flight, its readback sized for `size`; the
@@ -237,10 +265,12 @@ impl Capture {
 }
 
 impl Slot {
-    /// Starts mapping the slot's readback (submitted already), flagging
-    /// it in flight under `tag`.
-    fn start_map(&mut self, tag: u64) {
-        let state = Arc::new(AtomicU8::new(PENDING));
+    /// Starts mapping the slot's readback (submitted already, in flight
+    /// since it was encoded).
+    fn start_map(&mut self) {
+        let Some((_, state)) = &self.in_flight else {
+            return;
+        };
         let signal = state.clone();
         self.readback
             .buffer
@@ -249,7 +279,6 @@ impl Slot {
                 let v = if result.is_ok() { MAPPED } else { FAILED };
                 signal.store(v, Ordering::Release);
             });
-        self.in_flight = Some((tag, state));
     }
 }
 

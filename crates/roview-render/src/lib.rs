@@ -48,6 +48,7 @@ mod lettering;
 mod mesh_cells;
 mod passes;
 pub mod renderer;
+pub mod resolution;
 mod resources;
 pub mod scene;
 mod surface_grid;
@@ -64,6 +65,7 @@ pub use renderer::{
     SCENE_WGSL, SHADOW_WGSL, SNOW_WGSL, SURFACE_WGSL, ShaderSources, draw_range_m,
     macrofouling_threshold,
 };
+pub use resolution::{HELD_FRAME_RATE_FPS, RESOLUTION_LEVELS, ResolutionGovernor};
 pub use resources::GpuTimes;
 pub use scene::{
     Camera, DAYLIGHT_LUX, LAMP_SPACING_M, LUMEN_HALF_ANGLE_IN_WATER_DEG, LUMEN_LUMENS, Lamp,

@@ -23,6 +23,7 @@ use crate::renderer::{
     POST_VIGNETTE, PostUniform, RenderError, Renderer, SNOW_BOX_HALF_M, SNOW_SPECK_RADIUS_M,
     SNOW_SPECKS_CLEAR, SnowUniform, WavesUniform, draw_range_m,
 };
+use crate::resolution::RESOLUTION_LEVELS;
 use crate::resources::{
     BEAM_DIVISOR, BindKey, CUT_ABOVE_WATER_Y_M, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark,
     PipelineKey, Readback, Resources, TargetKey, Targets, WaterKey, texture_2d, upload,
@@ -328,10 +329,15 @@ impl Renderer {
         })
     }
 
-    /// Renders the product view into `view` (a window's swapchain texture
-    /// of `format`, `width × height`) and submits; returns meshes drawn.
-    pub fn render_to_view(
+    /// Encodes the product view into `view` (a window's swapchain
+    /// texture of `format`, `width × height`) in `encoder`, for the caller
+    /// to submit with what else the frame holds (a window's overlay and
+    /// copies); returns meshes drawn. The frame's uniforms are written to
+    /// the renderer's one set of buffers: submit before rendering anything
+    /// else with it.
+    pub fn encode_to_view(
         &self,
+        encoder: &mut wgpu::CommandEncoder,
         scene: &RenderScene,
         view: &wgpu::TextureView,
         format: wgpu::TextureFormat,
@@ -340,17 +346,14 @@ impl Renderer {
     ) -> usize {
         let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
         let key = self.display_key(scene, width, height);
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        let drawn = self.encode(
+        self.encode(
             &mut res,
-            &mut encoder,
+            encoder,
             scene,
             key,
             PostTo::View(view, format),
             false,
-        );
-        self.queue.submit([encoder.finish()]);
-        drawn
+        )
     }
 
     /// Compiles what the frames of `scene` drawn into `format` can need
@@ -453,7 +456,12 @@ impl Renderer {
     }
 
     pub(crate) fn display_key(&self, scene: &RenderScene, width: u32, height: u32) -> TargetKey {
-        let (w, h) = scaled(width, height, scene.quality.render_scale());
+        let lowest = RESOLUTION_LEVELS[RESOLUTION_LEVELS.len() - 1];
+        let dynamic = match scene.resolution_scale {
+            s if s.is_finite() => s.clamp(lowest, 1.0),
+            _ => 1.0,
+        };
+        let (w, h) = scaled(width, height, scene.quality.render_scale() * dynamic);
         (w, h, width, height)
     }
 

@@ -754,13 +754,30 @@ impl Readback {
         device: &wgpu::Device,
         read: impl FnOnce(&[u8]) -> T,
     ) -> Result<T, String> {
+        self.map_wait(device, None)?;
+        self.with_mapped(read)
+    }
+
+    /// Maps the buffer, waiting for the GPU: for submission `at` (the one
+    /// with the copy into it), or for everything submitted.
+    pub fn map_wait(
+        &self,
+        device: &wgpu::Device,
+        at: Option<wgpu::SubmissionIndex>,
+    ) -> Result<(), String> {
         self.buffer.slice(..).map_async(wgpu::MapMode::Read, |_| {});
         device
             .poll(wgpu::PollType::Wait {
-                submission_index: None,
+                submission_index: at,
                 timeout: None,
             })
-            .map_err(|e| e.to_string())?;
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    /// Hands the padded rows of the buffer `map_wait` mapped to `read`,
+    /// and unmaps it.
+    pub fn with_mapped<T>(&self, read: impl FnOnce(&[u8]) -> T) -> Result<T, String> {
         let out = {
             let data = self
                 .buffer

@@ -329,6 +329,10 @@ pub struct RenderScene {
     pub beams: bool,
     /// Quality preset.
     pub quality: Quality,
+    /// A multiplier of the preset's render scale on the display paths,
+    /// 0.6–1 (`resolution`: a window holding its frame rate); 1 draws at
+    /// the preset's scale. Tools and tests draw at full size regardless.
+    pub resolution_scale: f32,
     /// Level of Fouling, 0–5.
     pub fouling_lof: u8,
     /// Which view.
@@ -374,6 +378,7 @@ impl RenderScene {
             shadows: true,
             beams: true,
             quality: Quality::Medium,
+            resolution_scale: 1.0,
             fouling_lof: 0,
             view: View::Final,
             dome_fog: 0.0,

@@ -33,11 +33,18 @@ pub enum Presented {
 }
 
 /// Something drawn over the scene in the same frame (the HUD): gets the
-/// device, the queue, a view of the frame's texture, its format (the
-/// non-sRGB twin of an sRGB texture, for UI that encodes its own gamma)
-/// and size.
-pub type Overlay<'a> = dyn FnMut(&wgpu::Device, &wgpu::Queue, &wgpu::TextureView, wgpu::TextureFormat, (u32, u32))
-    + 'a;
+/// device, the queue, the frame's command encoder (it records its passes
+/// there and does not submit: a frame is one submission), a view of the
+/// frame's texture, its format (the non-sRGB twin of an sRGB texture, for
+/// UI that encodes its own gamma) and size.
+pub type Overlay<'a> = dyn FnMut(
+        &wgpu::Device,
+        &wgpu::Queue,
+        &mut wgpu::CommandEncoder,
+        &wgpu::TextureView,
+        wgpu::TextureFormat,
+        (u32, u32),
+    ) + 'a;
 
 /// A frame for another camera to take from the window's own, after the
 /// scene and before the overlay (`Capture::request_copy`): the mirror
@@ -50,6 +57,19 @@ pub struct MirrorCopy<'a> {
     pub size: (u32, u32),
     /// The caller's tag of the frame.
     pub tag: u64,
+}
+
+/// A mirror copy encoded into a frame, started (its buffer mapped) once
+/// the frame is submitted.
+struct EncodedCopy<'a> {
+    capture: &'a mut Capture,
+    slot: usize,
+}
+
+impl EncodedCopy<'_> {
+    fn start(self) {
+        self.capture.start_copy(self.slot);
+    }
 }
 
 /// Whether a window's frame of `window_px` can be a `MirrorCopy` of
@@ -83,12 +103,43 @@ enum Output {
         surface: wgpu::Surface<'static>,
         config: wgpu::SurfaceConfiguration,
     },
-    /// An offscreen texture read back and handed to a sink.
+    /// Offscreen textures read back and handed to a sink, two in turn: a
+    /// frame is read back and shown while the next one is drawn.
     Pixels {
         sink: Box<dyn FrameSink>,
-        texture: wgpu::Texture,
-        readback: Readback,
+        slots: [PixelSlot; 2],
+        /// The slot drawn last and not yet shown, and its submission.
+        pending: Option<(usize, wgpu::SubmissionIndex)>,
     },
+}
+
+/// One frame's offscreen texture and the buffer it is read back through
+/// (kept: one of each a window size).
+struct PixelSlot {
+    texture: wgpu::Texture,
+    readback: Readback,
+}
+
+impl PixelSlot {
+    fn new(device: &wgpu::Device, (w, h): (u32, u32)) -> Self {
+        let texture = texture_2d(
+            device,
+            "window pixels",
+            (w, h),
+            (PIXELS_FORMAT, &[PIXELS_FORMAT.remove_srgb_suffix()]),
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        Self {
+            texture,
+            readback: Readback::new(device, w, h, 4),
+        }
+    }
+}
+
+fn pixel_slots(device: &wgpu::Device, size: (u32, u32)) -> [PixelSlot; 2] {
+    [PixelSlot::new(device, size), PixelSlot::new(device, size)]
 }
 
 /// A renderer presenting to a window.
@@ -144,14 +195,11 @@ impl WindowRenderer {
             .then(pixel_sink)
             .flatten();
         let output = match sink {
-            Some(sink) => {
-                let (texture, readback) = pixel_target(&renderer.device, size);
-                Output::Pixels {
-                    sink,
-                    texture,
-                    readback,
-                }
-            }
+            Some(sink) => Output::Pixels {
+                sink,
+                slots: pixel_slots(&renderer.device, size),
+                pending: None,
+            },
             None => {
                 let config = surface_config(&surface, &adapter, &renderer.device, size)?;
                 Output::Surface { surface, config }
@@ -164,6 +212,30 @@ impl WindowRenderer {
             read_next: false,
             read: None,
         })
+    }
+
+    /// Frames to `sink` as pixels without a window (a front end that
+    /// shows them itself, tests): the CPU adapter's path on any adapter,
+    /// `width × height` px.
+    pub fn with_sink_only(
+        renderer: Renderer,
+        width: u32,
+        height: u32,
+        sink: Box<dyn FrameSink>,
+    ) -> Self {
+        let size = (width.max(1), height.max(1));
+        let output = Output::Pixels {
+            slots: pixel_slots(&renderer.device, size),
+            sink,
+            pending: None,
+        };
+        Self {
+            renderer,
+            output,
+            size,
+            read_next: false,
+            read: None,
+        }
     }
 
     /// The frame's size, px.
@@ -227,9 +299,10 @@ impl WindowRenderer {
                 config.height = height;
                 surface.configure(&self.renderer.device, config);
             }
-            Output::Pixels {
-                texture, readback, ..
-            } => (*texture, *readback) = pixel_target(&self.renderer.device, self.size),
+            Output::Pixels { slots, pending, .. } => {
+                *slots = pixel_slots(&self.renderer.device, self.size);
+                *pending = None;
+            }
         }
     }
 
@@ -284,7 +357,21 @@ impl WindowRenderer {
             }
         };
         let overlay_format = config.view_formats.first().copied();
-        let meshes_drawn = self.draw(scene, (overlay, mirror), &texture.texture, overlay_format)?;
+        let mut encoder = self
+            .renderer
+            .device
+            .create_command_encoder(&Default::default());
+        let (meshes_drawn, copy) = self.draw(
+            &mut encoder,
+            scene,
+            (overlay, mirror),
+            &texture.texture,
+            overlay_format,
+        )?;
+        self.renderer.queue.submit([encoder.finish()]);
+        if let Some(c) = copy {
+            c.start();
+        }
         if std::mem::take(&mut self.read_next) {
             self.read = Some(self.read_back(&texture.texture, meshes_drawn)?);
         }
@@ -292,39 +379,81 @@ impl WindowRenderer {
         Ok(Presented::Shown { meshes_drawn })
     }
 
+    /// Pixels, one frame behind: the frame is drawn, its copy into its
+    /// slot's buffer encoded after it, all in one submission, and the frame
+    /// drawn at the last call is shown meanwhile. A CPU adapter runs a
+    /// submission on its own threads while the caller goes on, but starts a
+    /// second only once the first is done (the queue's submissions wait on
+    /// each other); so with the overlay and the copy in submissions of
+    /// their own, each frame waited for its whole rasterisation and the
+    /// next frame's sim, layout and the put ran with the rasteriser idle.
+    /// The cost is one swapchain image's worth of latency. A frame asked
+    /// for (`read_next_frame`) is shown at once, so it is the one the
+    /// window holds when the call returns.
     fn present_pixels(
         &mut self,
         scene: &RenderScene,
         overlay: Option<&mut Overlay<'_>>,
         mirror: Option<MirrorCopy<'_>>,
     ) -> Result<Presented, RenderError> {
-        let Output::Pixels { texture, .. } = &self.output else {
+        let Output::Pixels { slots, pending, .. } = &mut self.output else {
             unreachable!("called for pixels only");
         };
-        let texture = texture.clone();
-        let meshes_drawn = self.draw(
+        let earlier = pending.take();
+        let now = earlier.as_ref().map_or(0, |(i, _)| 1 - i);
+        let (texture, readback) = (slots[now].texture.clone(), slots[now].readback.clone());
+        let mut encoder = self
+            .renderer
+            .device
+            .create_command_encoder(&Default::default());
+        let (meshes_drawn, copy) = self.draw(
+            &mut encoder,
             scene,
             (overlay, mirror),
             &texture,
             Some(PIXELS_FORMAT.remove_srgb_suffix()),
         )?;
-        let Output::Pixels { sink, readback, .. } = &mut self.output else {
+        readback.copy_from(&mut encoder, &texture);
+        let submitted = self.renderer.queue.submit([encoder.finish()]);
+        if let Some(c) = copy {
+            c.start();
+        }
+        if let Some((i, at)) = earlier {
+            self.show_slot(i, at, false, meshes_drawn)?;
+        }
+        if std::mem::take(&mut self.read_next) {
+            self.show_slot(now, submitted, true, meshes_drawn)?;
+        } else if let Output::Pixels { pending, .. } = &mut self.output {
+            *pending = Some((now, submitted));
+        }
+        Ok(Presented::Shown { meshes_drawn })
+    }
+
+    /// Maps slot `i`'s buffer once submission `at` is done, hands its rows
+    /// to the sink (and keeps a copy where `read`), and unmaps it.
+    fn show_slot(
+        &mut self,
+        i: usize,
+        at: wgpu::SubmissionIndex,
+        read: bool,
+        meshes_drawn: usize,
+    ) -> Result<(), RenderError> {
+        let Output::Pixels { sink, slots, .. } = &mut self.output else {
             unreachable!("called for pixels only");
         };
-        let device = &self.renderer.device;
-        let mut encoder = device.create_command_encoder(&Default::default());
-        readback.copy_from(&mut encoder, &texture);
-        self.renderer.queue.submit([encoder.finish()]);
-        let read_next = std::mem::take(&mut self.read_next);
+        let readback = &slots[i].readback;
         let (size, stride_px) = (self.size, readback.row_bytes / 4);
-        let (shown, read) = readback
-            .wait_mapped(device, |rows| {
-                let read = read_next.then(|| rgba_of_bgra_rows(rows, stride_px, size));
-                (sink.show(rows, stride_px, size), read)
+        readback
+            .map_wait(&self.renderer.device, Some(at))
+            .map_err(RenderError::Readback)?;
+        let (shown, rgba) = readback
+            .with_mapped(|rows| {
+                let rgba = read.then(|| rgba_of_bgra_rows(rows, stride_px, size));
+                (sink.show(rows, stride_px, size), rgba)
             })
             .map_err(RenderError::Readback)?;
         shown.map_err(|e| RenderError::Device(format!("cannot show the frame: {e}")))?;
-        if let Some(rgba) = read {
+        if let Some(rgba) = rgba {
             self.read = Some(DisplayFrame {
                 width: size.0,
                 height: size.1,
@@ -334,31 +463,40 @@ impl WindowRenderer {
                 meshes_drawn,
             });
         }
-        Ok(Presented::Shown { meshes_drawn })
+        Ok(())
     }
 
-    /// Draws the scene into `texture` (in the output's format), takes the
-    /// mirror's copy, and draws the overlay over it (through
-    /// `overlay_format`, its non-sRGB view where it has one). Returns the
-    /// meshes drawn.
-    fn draw(
+    /// Encodes the scene into `texture` (in the output's format), the
+    /// mirror's copy, and the overlay over it (through `overlay_format`,
+    /// its non-sRGB view where it has one). Returns the meshes drawn and
+    /// the mirror's copy, to start once the encoder is submitted.
+    fn draw<'m>(
         &self,
+        encoder: &mut wgpu::CommandEncoder,
         scene: &RenderScene,
-        (overlay, mirror): (Option<&mut Overlay<'_>>, Option<MirrorCopy<'_>>),
+        (overlay, mirror): (Option<&mut Overlay<'_>>, Option<MirrorCopy<'m>>),
         texture: &wgpu::Texture,
         overlay_format: Option<wgpu::TextureFormat>,
-    ) -> Result<usize, RenderError> {
+    ) -> Result<(usize, Option<EncodedCopy<'m>>), RenderError> {
         let format = self.format();
         let view = texture.create_view(&wgpu::TextureViewDescriptor {
             format: Some(format),
             ..Default::default()
         });
         let (w, h) = self.size();
-        let meshes_drawn = self.renderer.render_to_view(scene, &view, format, w, h);
-        if let Some(m) = mirror {
-            m.capture
-                .request_copy(&self.renderer, texture, m.size, m.tag)?;
-        }
+        let meshes_drawn = self
+            .renderer
+            .encode_to_view(encoder, scene, &view, format, w, h);
+        let copy = match mirror {
+            Some(m) => m
+                .capture
+                .encode_copy(&self.renderer, encoder, texture, m.size, m.tag)?
+                .map(|slot| EncodedCopy {
+                    capture: m.capture,
+                    slot,
+                }),
+            None => None,
+        };
         if let Some(draw) = overlay {
             let format = overlay_format.unwrap_or(format);
             let overlay_view = texture.create_view(&wgpu::TextureViewDescriptor {
@@ -368,12 +506,13 @@ impl WindowRenderer {
             draw(
                 &self.renderer.device,
                 &self.renderer.queue,
+                encoder,
                 &overlay_view,
                 format,
                 (w, h),
             );
         }
-        Ok(meshes_drawn)
+        Ok((meshes_drawn, copy))
     }
 
     /// Asks for the next presented frame to be read back (what the window
@@ -471,21 +610,6 @@ fn surface_config(
     config.desired_maximum_frame_latency = 2;
     surface.configure(device, &config);
     Ok(config)
-}
-
-/// The offscreen texture a pixel sink's frames are drawn into, and the
-/// buffer they are read back through (kept: one of each a window size).
-fn pixel_target(device: &wgpu::Device, (w, h): (u32, u32)) -> (wgpu::Texture, Readback) {
-    let texture = texture_2d(
-        device,
-        "window pixels",
-        (w, h),
-        (PIXELS_FORMAT, &[PIXELS_FORMAT.remove_srgb_suffix()]),
-        wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::TEXTURE_BINDING,
-    );
-    (texture, Readback::new(device, w, h, 4))
 }
 
 /// Tight RGBA rows from BGRA rows `stride_px` apart.
