@@ -138,6 +138,20 @@ fn fs_post(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(out, 1.0);
 }
 
+// Post's picture, drawn at the scene's reduced size into an 8-bit sRGB
+// target, enlarged to the output's: one bilinear tap of the coded values,
+// written as they are into a view of the output without sRGB coding.
+// Filtered as coded rather than in linear light: on llvmpipe decoding on
+// the tap and encoding on the store cost as much as the half-float post
+// they replace (measured), and between neighbouring texels of a picture
+// that was already filtered by the upsampled render the difference is a
+// level or two at hard edges. Its grain and vignette were drawn at the
+// scene's size, as a camera of that resolution would show them.
+@fragment
+fn fs_upscale(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(load(frag.xy / post.extra.zw), 1.0);
+}
+
 const LUMA: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
 
 // Mean display brightness (after the Reinhard curve) of the metering grid

@@ -25,8 +25,8 @@ use crate::renderer::{
 };
 use crate::resolution::RESOLUTION_LEVELS;
 use crate::resources::{
-    BEAM_DIVISOR, BindKey, CUT_ABOVE_WATER_Y_M, DISPLAY_FORMAT, GpuMesh, GpuTimes, Mark,
-    PipelineKey, Readback, Resources, TargetKey, Targets, WaterKey, texture_2d, upload,
+    BEAM_DIVISOR, BindKey, CUT_ABOVE_WATER_Y_M, DISPLAY_FORMAT, GRADED_FORMAT, GpuMesh, GpuTimes,
+    Mark, PipelineKey, Readback, Resources, TargetKey, Targets, WaterKey, texture_2d, upload,
 };
 use crate::scene::{MaterialFamily, Quality, QualityPreset, RenderScene, View};
 use crate::surface_grid::{SurfaceGrid, draw_surface, surface_grid, waves_uniform};
@@ -58,8 +58,14 @@ pub(crate) enum PostTo<'a> {
     Nowhere,
     /// The offscreen display texture of the targets.
     Offscreen,
-    /// Another view (a window's swapchain texture) of this format and size.
-    View(&'a wgpu::TextureView, wgpu::TextureFormat),
+    /// Another view (a window's swapchain texture) of this format and size,
+    /// and, where the format is sRGB, a view of the same texture without
+    /// it (for the upscale pass, which copies display colour as coded).
+    View(
+        &'a wgpu::TextureView,
+        wgpu::TextureFormat,
+        Option<&'a wgpu::TextureView>,
+    ),
 }
 
 /// Where and how the post pass writes.
@@ -67,6 +73,8 @@ struct PostOutput<'a> {
     view: &'a wgpu::TextureView,
     pipeline: &'a wgpu::RenderPipeline,
     size: (u32, u32),
+    /// The output's size, where an upscale pass enlarges post's picture.
+    enlarged_to: Option<(u32, u32)>,
 }
 
 /// What one frame draws and the pipeline variants it draws with (see
@@ -90,8 +98,11 @@ struct FrameVariants {
     shadow_taps: u32,
     /// The hull families' growth (`FOULING`).
     hull_fouling: u32,
-    /// Post into `post_format`, if there is one.
+    /// Post into `post_format`, if there is one (into `GRADED_FORMAT`
+    /// where `upscale` enlarges its picture into `post_format`).
     post: Option<PipelineKey>,
+    /// The upscale pass, where the scene is drawn smaller than the output.
+    upscale: Option<PipelineKey>,
     /// The auto exposure's channel, where it meters this frame.
     auto_exposure: Option<u32>,
     /// The fouling-mask tool view.
@@ -107,9 +118,10 @@ impl FrameVariants {
     fn of(
         scene: &RenderScene,
         key: TargetKey,
-        (post_format, linear_readback): (Option<wgpu::TextureFormat>, bool),
+        (post, linear_readback): (Option<(wgpu::TextureFormat, bool)>, bool),
         field: bool,
     ) -> Self {
+        let post_format = post.map(|(f, _)| f);
         let lit = scene.lamp.is_some() || !scene.side_lamps.is_empty();
         let (beam_steps, _, pcf) = scene.quality.settings();
         let shadows = scene.shadows && !scene.side_lamps.is_empty();
@@ -134,7 +146,15 @@ impl FrameVariants {
         let _ = linear_readback;
         // The blur only where the scene is drawn at the output's size: the
         // upsample of a reduced render scale softens as much already.
-        let blur = scene.post && key.0 >= key.2 && key.1 >= key.3;
+        let full_size = key.0 >= key.2 && key.1 >= key.3;
+        let blur = scene.post && full_size;
+        // At a reduced render scale post runs at the scene's size and its
+        // 8-bit picture is enlarged: on a software rasteriser the bilinear
+        // tap of a half-float radiance was half of post's cost at the
+        // window's size (`performance.md`).
+        let upscale = post
+            .filter(|&(_, raw)| raw && !full_size)
+            .map(|(f, _)| f.remove_srgb_suffix());
         // Metering needs post, and only the final view has a picture to
         // expose (tool views are data).
         let auto_exposure = scene
@@ -149,8 +169,13 @@ impl FrameVariants {
             field,
             shadow_taps,
             hull_fouling,
+            upscale: upscale.map(|format| PipelineKey::Upscale { format }),
             post: post_format.map(|format| PipelineKey::Post {
-                format,
+                format: if upscale.is_some() {
+                    GRADED_FORMAT
+                } else {
+                    format
+                },
                 blur,
                 auto_exposure: auto_exposure.is_some(),
                 dome: scene.dome_fog > 0.0 || scene.video_lost,
@@ -332,15 +357,20 @@ impl Renderer {
     /// Encodes the product view into `view` (a window's swapchain
     /// texture of `format`, `width × height`) in `encoder`, for the caller
     /// to submit with what else the frame holds (a window's overlay and
-    /// copies); returns meshes drawn. The frame's uniforms are written to
+    /// copies); returns meshes drawn. `raw`: a view of the texture without
+    /// its sRGB coding, where it has one (at a reduced render scale post's
+    /// picture is enlarged into it). The frame's uniforms are written to
     /// the renderer's one set of buffers: submit before rendering anything
     /// else with it.
     pub fn encode_to_view(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &RenderScene,
-        view: &wgpu::TextureView,
-        format: wgpu::TextureFormat,
+        (view, format, raw): (
+            &wgpu::TextureView,
+            wgpu::TextureFormat,
+            Option<&wgpu::TextureView>,
+        ),
         width: u32,
         height: u32,
     ) -> usize {
@@ -351,7 +381,7 @@ impl Renderer {
             encoder,
             scene,
             key,
-            PostTo::View(view, format),
+            PostTo::View(view, format, raw),
             false,
         )
     }
@@ -374,10 +404,14 @@ impl Renderer {
             &self.device,
             "warm-up",
             (w, h),
-            (format, &[]),
+            (format, &[format.remove_srgb_suffix()]),
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let view = texture.create_view(&Default::default());
+        let raw = texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(format.remove_srgb_suffix()),
+            ..Default::default()
+        });
         let mut scene = scene.clone();
         scene.auto_exposure = scene.auto_exposure.map(|_| WARM_UP_METER_CHANNEL);
         let mut res = self.res.lock().unwrap_or_else(|p| p.into_inner());
@@ -391,7 +425,7 @@ impl Renderer {
         let mut keys: Vec<PipelineKey> = Vec::new();
         for (side_m, field) in cases {
             scene.camera.position.y = scene.sea_level_y + side_m;
-            let mut v = FrameVariants::of(&scene, key, (Some(format), false), field);
+            let mut v = FrameVariants::of(&scene, key, (Some((format, true)), false), field);
             v.far &= !res.full_detail;
             for k in FrameKeys::of(&scene, v).all() {
                 if !keys.contains(&k) && !res.has_pipeline(k) {
@@ -412,7 +446,7 @@ impl Renderer {
                 &mut encoder,
                 &scene,
                 key,
-                PostTo::View(&view, format),
+                PostTo::View(&view, format, Some(&raw)),
                 false,
             );
             self.queue.submit([encoder.finish()]);
@@ -490,8 +524,8 @@ impl Renderer {
         let field = res.field_override.unwrap_or(field);
         let post_format = match post {
             PostTo::Nowhere => None,
-            PostTo::Offscreen => Some(DISPLAY_FORMAT),
-            PostTo::View(_, format) => Some(format),
+            PostTo::Offscreen => Some((DISPLAY_FORMAT, true)),
+            PostTo::View(_, format, raw) => Some((format, raw.is_some() || !format.is_srgb())),
         };
         let mut v = FrameVariants::of(scene, key, (post_format, linear_readback), field);
         v.far &= !res.full_detail;
@@ -543,15 +577,32 @@ impl Renderer {
         let post_view = match post {
             PostTo::Nowhere => None,
             PostTo::Offscreen => Some(&targets.display_view),
-            PostTo::View(view, _) => Some(view),
+            PostTo::View(view, _, _) => Some(view),
+        };
+        // The upscale pass's output: the same texture without sRGB coding.
+        let raw_view = match post {
+            PostTo::Nowhere => None,
+            PostTo::Offscreen => Some(&targets.display_raw_view),
+            PostTo::View(view, _, raw) => Some(raw.unwrap_or(view)),
         };
         if let (Some(view), Some(pipeline)) = (post_view, &pipelines.post) {
+            let enlarged = pipelines.upscale.as_ref().zip(targets.graded_view.as_ref());
             let out = PostOutput {
-                view,
+                view: enlarged.map_or(view, |(_, (graded, _))| graded),
                 pipeline,
-                size: (key.2, key.3),
+                size: enlarged.map_or((key.2, key.3), |_| (key.0, key.1)),
+                enlarged_to: enlarged.map(|_| (key.2, key.3)),
             };
             self.post_pass(encoder, scene, (res, key), out, v.auto_exposure);
+            if let (Some((upscale, _)), Some(raw)) = (enlarged, raw_view) {
+                fullscreen(
+                    encoder,
+                    "upscale",
+                    (raw, wgpu::LoadOp::Clear(wgpu::Color::BLACK)),
+                    upscale,
+                    &[res.bind(BindKey::Upscale(key))],
+                );
+            }
         }
         if let Some(t) = &self.timestamps {
             t.mark(encoder, Mark::End);
@@ -609,6 +660,7 @@ impl Renderer {
             scene: keys.scene.map(&mut get),
             scene_far: keys.scene_far.map(|f| f.map(&mut get)),
             post: keys.post.map(&mut get),
+            upscale: keys.upscale.map(&mut get),
             water: keys.water.map(|w| w.map(&mut get)),
             backdrop: get(keys.backdrop),
             surface: get(keys.surface),
@@ -834,6 +886,24 @@ impl Renderer {
                 ],
             })
         });
+        res.ensure_bind(BindKey::Upscale(key), |res| {
+            let targets = res.targets(key);
+            let graded =
+                (targets.graded_view.as_ref()).map_or(&targets.display_view, |(_, raw)| raw);
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("upscale"),
+                layout: &self.post_layout,
+                entries: &[
+                    bind_view(0, graded),
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: self.bufs.upscale.as_entire_binding(),
+                    },
+                    bind_sampler(2, &self.linear_sampler),
+                    bind_view(4, &res.meter_now().view),
+                ],
+            })
+        });
         for c in [None, channel] {
             res.ensure_bind(BindKey::Post(key, c), |res| {
                 let targets = res.targets(key);
@@ -873,6 +943,7 @@ impl Renderer {
             view,
             pipeline,
             size: (out_w, out_h),
+            ..
         } = out;
         let meter_now = res.meter_now();
         let meter = channel.map(|c| res.meter(c));
@@ -912,6 +983,12 @@ impl Renderer {
         };
         self.queue
             .write_buffer(&self.bufs.post, 0, bytemuck::bytes_of(&uniform));
+        if let Some(size) = out.enlarged_to {
+            let mut enlarged = uniform;
+            enlarged.extra[2..4].copy_from_slice(&[size.0 as f32, size.1 as f32]);
+            self.queue
+                .write_buffer(&self.bufs.upscale, 0, bytemuck::bytes_of(&enlarged));
+        }
         if let Some(previous) = meter {
             // Meter from the previous factor into this frame's, which post
             // reads and which then becomes the channel's previous.
@@ -1133,6 +1210,7 @@ struct FrameKeys {
     scene: [PipelineKey; 5],
     scene_far: Option<[PipelineKey; 3]>,
     post: Option<PipelineKey>,
+    upscale: Option<PipelineKey>,
     water: Option<[PipelineKey; 2]>,
     backdrop: PipelineKey,
     surface: PipelineKey,
@@ -1147,6 +1225,7 @@ impl FrameKeys {
             scene: SCENE_FAMILIES.map(|f| v.scene(f)),
             scene_far: v.far.then(|| FAR_FAMILIES.map(|f| v.scene_far(f))),
             post: v.post,
+            upscale: v.upscale,
             water: v
                 .water_pass(shafts)
                 .map(|key| [0, 1].map(|half| PipelineKey::Water { key, half })),
@@ -1160,6 +1239,7 @@ impl FrameKeys {
         let mut keys: Vec<PipelineKey> = self.scene.to_vec();
         keys.extend(self.scene_far.iter().flatten());
         keys.extend(self.post);
+        keys.extend(self.upscale);
         keys.extend(self.water.iter().flatten());
         keys.extend([self.backdrop, self.surface]);
         keys
@@ -1182,6 +1262,7 @@ struct FramePipelines {
     /// Per `FAR_FAMILIES`, for the far cells, where the frame has them.
     scene_far: Option<[wgpu::RenderPipeline; 3]>,
     post: Option<wgpu::RenderPipeline>,
+    upscale: Option<wgpu::RenderPipeline>,
     /// Each half of the water volume's slices, where the frame has one.
     water: Option<[wgpu::RenderPipeline; 2]>,
     backdrop: wgpu::RenderPipeline,
@@ -1490,11 +1571,37 @@ mod tests {
     }
 
     #[test]
+    fn post_is_enlarged_only_from_a_smaller_scene_into_a_view_without_srgb_coding() {
+        let keys = |key, post| {
+            let v = FrameVariants::of(&lit_underwater(), key, (Some(post), false), false);
+            (v.post, v.upscale)
+        };
+        let graded = |k: Option<PipelineKey>| matches!(k, Some(PipelineKey::Post { format, .. }) if format == GRADED_FORMAT);
+        // A window's format, another than the graded picture's.
+        let window = wgpu::TextureFormat::Bgra8UnormSrgb;
+        let (post, upscale) = keys(SCALED, (window, true));
+        assert!(graded(post), "post at the scene's size: {post:?}");
+        assert_eq!(
+            upscale,
+            Some(PipelineKey::Upscale {
+                format: wgpu::TextureFormat::Bgra8Unorm
+            })
+        );
+        let (post, upscale) = keys(NATIVE, (window, true));
+        assert!(!graded(post) && upscale.is_none(), "full size: post alone");
+        let (post, upscale) = keys(SCALED, (window, false));
+        assert!(
+            !graded(post) && upscale.is_none(),
+            "no plain view: post alone"
+        );
+    }
+
+    #[test]
     fn post_compiles_the_blur_and_the_water_volume_only_where_a_frame_uses_them() {
         let post = |s: &RenderScene, key| match FrameVariants::of(
             s,
             key,
-            (Some(DISPLAY_FORMAT), false),
+            (Some((DISPLAY_FORMAT, true)), false),
             false,
         )
         .post

@@ -30,6 +30,11 @@ pub(crate) const WATER_SLICES: u32 = 8;
 /// Display format the offscreen post pass writes: 8-bit sRGB, encoded on
 /// store (the bytes read back are sRGB).
 pub(crate) const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Post's picture at a reduced render scale, before the upscale pass
+/// enlarges it (8-bit sRGB: a software rasteriser filters it in a third
+/// of the time a half-float radiance takes, and it is display colour
+/// already).
+pub(crate) const GRADED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The auto exposure's factor, one texel.
 pub(crate) const METER_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// The water volume's resolution divisor per axis.
@@ -121,6 +126,9 @@ pub(crate) enum PipelineKey {
         /// The dome's fog or the lost video (`DOME`).
         dome: bool,
     },
+    /// Post's picture at the scene's size enlarged into a format
+    /// (`fs_upscale`).
+    Upscale { format: wgpu::TextureFormat },
     /// The open-water backdrop, with the water volume (`WATER`) or not.
     Backdrop { water: bool },
     /// The water volume's pass for half of its slices (`WATER_HALF`).
@@ -154,13 +162,15 @@ pub(crate) enum BindKey {
     /// Post over a target set, with the exposure factor of this frame
     /// (`None`) or a camera channel's previous one (the meter pass).
     Post(TargetKey, Option<u32>),
+    /// The enlargement of a target set's graded picture.
+    Upscale(TargetKey),
 }
 
 impl BindKey {
     fn targets(self) -> Option<TargetKey> {
         match self {
             Self::Lamps { .. } => None,
-            Self::WaterIn(k) | Self::Post(k, _) => Some(k),
+            Self::WaterIn(k) | Self::Post(k, _) | Self::Upscale(k) => Some(k),
         }
     }
 }
@@ -182,6 +192,8 @@ pub(crate) struct FrameBuffers {
     /// Each side lamp's shadow view-projection and its bind group.
     pub shadow_views: [(wgpu::Buffer, wgpu::BindGroup); 2],
     pub post: wgpu::Buffer,
+    /// Post's uniform for the upscale pass (its output's size).
+    pub upscale: wgpu::Buffer,
 }
 
 /// An empty uniform buffer of `size` bytes that `queue.write_buffer` fills.
@@ -261,6 +273,13 @@ pub(crate) struct Targets {
     pub water_view: wgpu::TextureView,
     pub display: wgpu::Texture,
     pub display_view: wgpu::TextureView,
+    /// The display texture without its sRGB coding (the upscale pass's
+    /// output).
+    pub display_raw_view: wgpu::TextureView,
+    /// Post's picture at the scene's size, where that is smaller than the
+    /// display's (`GRADED_FORMAT`): drawn through the first view, sampled
+    /// as coded through the second by the upscale pass.
+    pub graded_view: Option<(wgpu::TextureView, wgpu::TextureView)>,
 }
 
 /// Sizes a set of targets is made for: (internal w, h, display w, h).
@@ -642,9 +661,31 @@ fn make_targets(device: &wgpu::Device, (w, h, dw, dh): TargetKey) -> Targets {
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         view_formats: &[],
     });
-    let display = texture("display", dw, dh, DISPLAY_FORMAT, rw);
+    let raw_format = DISPLAY_FORMAT.remove_srgb_suffix();
+    let coded = |label, width, height, format: wgpu::TextureFormat| {
+        texture_2d(
+            device,
+            label,
+            (width, height),
+            (format, &[format.remove_srgb_suffix()]),
+            rw,
+        )
+    };
+    let display = coded("display", dw, dh, DISPLAY_FORMAT);
     let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+    let raw = |t: &wgpu::Texture, format: wgpu::TextureFormat| {
+        t.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(format.remove_srgb_suffix()),
+            ..Default::default()
+        })
+    };
+    let graded = ((w, h) != (dw, dh)).then(|| {
+        let t = coded("graded", w, h, GRADED_FORMAT);
+        (view(&t), raw(&t, GRADED_FORMAT))
+    });
     Targets {
+        display_raw_view: raw(&display, raw_format),
+        graded_view: graded,
         radiance_view: view(&radiance),
         range_view: view(&range),
         depth_view: view(&depth),

@@ -483,10 +483,18 @@ impl WindowRenderer {
             format: Some(format),
             ..Default::default()
         });
+        // The texture without its sRGB coding, where it has such a view:
+        // the overlay's, and where the scene is enlarged, post's.
+        let raw = overlay_format.map(|f| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(f),
+                ..Default::default()
+            })
+        });
         let (w, h) = self.size();
-        let meshes_drawn = self
-            .renderer
-            .encode_to_view(encoder, scene, &view, format, w, h);
+        let meshes_drawn =
+            self.renderer
+                .encode_to_view(encoder, scene, (&view, format, raw.as_ref()), w, h);
         let copy = match mirror {
             Some(m) => m
                 .capture
@@ -498,17 +506,12 @@ impl WindowRenderer {
             None => None,
         };
         if let Some(draw) = overlay {
-            let format = overlay_format.unwrap_or(format);
-            let overlay_view = texture.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(format),
-                ..Default::default()
-            });
             draw(
                 &self.renderer.device,
                 &self.renderer.queue,
                 encoder,
-                &overlay_view,
-                format,
+                raw.as_ref().unwrap_or(&view),
+                overlay_format.unwrap_or(format),
                 (w, h),
             );
         }

@@ -120,3 +120,43 @@ fn a_fogged_dome_softens_the_picture_and_a_lost_link_blanks_it() {
     assert!(mean(&lost) < 20.0, "no video: mean luma {}", mean(&lost));
     assert!(detail(&lost) < 5.0);
 }
+
+/// At a reduced render scale post runs at the scene's size and its 8-bit
+/// picture is enlarged to the output's: the picture is the one drawn at
+/// full size, softer (same colour coding, no shift, no tint), and it is
+/// no copy of a scene drawn at full size (it is softer at edges).
+#[test]
+fn an_enlarged_picture_keeps_the_full_size_colours() {
+    let r = Renderer::new_headless().expect("a graphics adapter");
+    let (w, h) = (128u32, 72u32);
+    // Structure and open water in view: edges and flat fields.
+    let mut scene = RenderScene::open_water(15.0);
+    scene.meshes = roview_render::vehicle_meshes(
+        scene.camera.position + scene.camera.forward.normalize() * 1.2,
+        glam::Quat::IDENTITY,
+    );
+    scene.quality = roview_render::Quality::High;
+    let full = r.render_display(&scene, w, h).unwrap().rgba;
+    scene.resolution_scale = 0.6;
+    let enlarged = r.render_display(&scene, w, h).unwrap().rgba;
+    let n = (w * h) as f64;
+    let mut sums = [0.0f64; 3];
+    let mut abs = 0.0f64;
+    for (a, b) in full.chunks_exact(4).zip(enlarged.chunks_exact(4)) {
+        for c in 0..3 {
+            let d = f64::from(b[c]) - f64::from(a[c]);
+            sums[c] += d;
+            abs += d.abs() / 3.0;
+        }
+    }
+    for (c, s) in sums.iter().enumerate() {
+        assert!(
+            (s / n).abs() < 1.0,
+            "channel {c}: the enlarged picture is {:.2} levels off on average",
+            s / n
+        );
+    }
+    let mean_abs = abs / n;
+    assert!(mean_abs < 3.0, "mean difference {mean_abs:.2} levels");
+    assert!(mean_abs > 0.05, "not drawn smaller: {mean_abs:.3}");
+}
