@@ -357,21 +357,9 @@ impl WindowRenderer {
             }
         };
         let overlay_format = config.view_formats.first().copied();
-        let mut encoder = self
-            .renderer
-            .device
-            .create_command_encoder(&Default::default());
-        let (meshes_drawn, copy) = self.draw(
-            &mut encoder,
-            scene,
-            (overlay, mirror),
-            &texture.texture,
-            overlay_format,
-        )?;
-        self.renderer.queue.submit([encoder.finish()]);
-        if let Some(c) = copy {
-            c.start();
-        }
+        let (encoder, meshes_drawn, copy) =
+            self.draw(scene, (overlay, mirror), &texture.texture, overlay_format)?;
+        self.submit(encoder, copy);
         if std::mem::take(&mut self.read_next) {
             self.read = Some(self.read_back(&texture.texture, meshes_drawn)?);
         }
@@ -402,22 +390,14 @@ impl WindowRenderer {
         let earlier = pending.take();
         let now = earlier.as_ref().map_or(0, |(i, _)| 1 - i);
         let (texture, readback) = (slots[now].texture.clone(), slots[now].readback.clone());
-        let mut encoder = self
-            .renderer
-            .device
-            .create_command_encoder(&Default::default());
-        let (meshes_drawn, copy) = self.draw(
-            &mut encoder,
+        let (mut encoder, meshes_drawn, copy) = self.draw(
             scene,
             (overlay, mirror),
             &texture,
             Some(PIXELS_FORMAT.remove_srgb_suffix()),
         )?;
         readback.copy_from(&mut encoder, &texture);
-        let submitted = self.renderer.queue.submit([encoder.finish()]);
-        if let Some(c) = copy {
-            c.start();
-        }
+        let submitted = self.submit(encoder, copy);
         if let Some((i, at)) = earlier {
             self.show_slot(i, at, false, meshes_drawn)?;
         }
@@ -466,18 +446,36 @@ impl WindowRenderer {
         Ok(())
     }
 
+    /// Submits a frame's encoder and starts its mirror copy's readback.
+    fn submit(
+        &self,
+        encoder: wgpu::CommandEncoder,
+        copy: Option<EncodedCopy<'_>>,
+    ) -> wgpu::SubmissionIndex {
+        let submitted = self.renderer.queue.submit([encoder.finish()]);
+        if let Some(c) = copy {
+            c.start();
+        }
+        submitted
+    }
+
     /// Encodes the scene into `texture` (in the output's format), the
     /// mirror's copy, and the overlay over it (through `overlay_format`,
-    /// its non-sRGB view where it has one). Returns the meshes drawn and
-    /// the mirror's copy, to start once the encoder is submitted.
+    /// its non-sRGB view where it has one), in a new encoder. Returns the
+    /// encoder, the meshes drawn and the mirror's copy, to start once the
+    /// encoder is submitted.
     fn draw<'m>(
         &self,
-        encoder: &mut wgpu::CommandEncoder,
         scene: &RenderScene,
         (overlay, mirror): (Option<&mut Overlay<'_>>, Option<MirrorCopy<'m>>),
         texture: &wgpu::Texture,
         overlay_format: Option<wgpu::TextureFormat>,
-    ) -> Result<(usize, Option<EncodedCopy<'m>>), RenderError> {
+    ) -> Result<(wgpu::CommandEncoder, usize, Option<EncodedCopy<'m>>), RenderError> {
+        let mut frame = self
+            .renderer
+            .device
+            .create_command_encoder(&Default::default());
+        let encoder = &mut frame;
         let format = self.format();
         let view = texture.create_view(&wgpu::TextureViewDescriptor {
             format: Some(format),
@@ -515,7 +513,7 @@ impl WindowRenderer {
                 (w, h),
             );
         }
-        Ok((meshes_drawn, copy))
+        Ok((frame, meshes_drawn, copy))
     }
 
     /// Asks for the next presented frame to be read back (what the window
