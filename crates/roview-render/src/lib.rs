@@ -37,7 +37,10 @@
 //! `Renderer::warm_up` builds a dive's pipelines before its first frame.
 //! `layout` has the descriptor shorthands the passes share with a front
 //! end's own overlay (the game's HUD painter draws with them on the
-//! renderer's device).
+//! renderer's device). `resolution` is the dynamic resolution a front end
+//! may drive with its frames' wall times (`ResolutionGovernor`, carried
+//! to the display path by `RenderScene::resolution_scale`); the renderer
+//! itself reads no clock.
 
 mod capture;
 mod culling;

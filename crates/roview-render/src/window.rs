@@ -2,8 +2,9 @@
 //! one of two outputs. On a GPU, a swapchain in an sRGB format where the
 //! surface has one, post writing straight into its texture. On a CPU
 //! adapter, where the binary offers a `FrameSink` (a window system's
-//! shared-memory image), the frame is drawn into an offscreen texture of
-//! the same passes, read back and handed over as pixels: a software
+//! shared-memory image), the frame is drawn into one of two offscreen
+//! textures by the same passes, read back and handed over as pixels while
+//! the next is drawn (`present_pixels`): a software
 //! driver's own swapchain may copy every frame through the display
 //! connection (lavapipe on an X server without DRI3 pushes each frame
 //! down the socket, 15–20 ms at 1280×720), where a frame read back and
