@@ -214,7 +214,13 @@ mod tests {
     impl Xvfb {
         fn start() -> Option<Self> {
             for k in 0..20 {
-                let display = format!(":{}", 300 + (std::process::id() + k * 7) % 600);
+                let n = 300 + (std::process::id() + k * 7) % 600;
+                // A display another server holds (its lock file) would
+                // answer in our server's place, or reset as it goes.
+                if std::path::Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+                    continue;
+                }
+                let display = format!(":{n}");
                 let child = Command::new("Xvfb")
                     .args([
                         display.as_str(),
@@ -223,6 +229,10 @@ mod tests {
                         "64x64x24",
                         "-nolisten",
                         "tcp",
+                        // Without it the server resets when the probe's
+                        // connection closes, and the test's own connection
+                        // can meet the reset.
+                        "-noreset",
                     ])
                     .stdout(Stdio::null())
                     .stderr(Stdio::null())
@@ -230,7 +240,11 @@ mod tests {
                     .ok()?;
                 let mut server = Self { child, display };
                 for _ in 0..50 {
-                    if RustConnection::connect(Some(&server.display)).is_ok() {
+                    // Ours only while our child still runs (it exits when
+                    // the display turns out to be taken).
+                    if RustConnection::connect(Some(&server.display)).is_ok()
+                        && server.child.try_wait().ok().flatten().is_none()
+                    {
                         return Some(server);
                     }
                     if server.child.try_wait().ok().flatten().is_some() {
