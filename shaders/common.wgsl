@@ -19,11 +19,13 @@ struct Frame {
     // position, w radiant intensity relative to the surface daylight
     // (0: off).
     lamp_at: array<vec4<f32>, 3>,
-    // xyz beam axis, w: 1 − cos of the rated half angle (where the
-    // intensity has fallen to half).
+    // xyz beam axis, w: 1 / (1 − cos of the rated half angle, where the
+    // intensity has fallen to half): a reciprocal, since a software
+    // rasteriser divides by a uniform as often as by a per-pixel value.
     lamp_axis: array<vec4<f32>, 3>,
     // xyz: the rig's centre (the lamps share one light direction from it),
-    // w: unused.
+    // w: 1 / ln(reach / WATER_NEAR_M), the water volume's slices per
+    // natural log of range (water_at).
     rig: vec4<f32>,
     // x: macrofouling threshold (above 1: none), y: Level of Fouling 0..5
     // (slime from 1), zw: viewport width and height, px.
@@ -60,7 +62,7 @@ fn beam_profile(i: u32, p: vec3<f32>) -> f32 {
     if (lamp.w <= 0.0) { return 0.0; }
     let axis = frame.lamp_axis[i];
     let c = dot(normalize(p - lamp.xyz), axis.xyz);
-    return exp2(-(1.0 - c) / axis.w) * smoothstep(0.0, 0.2, c);
+    return exp2((c - 1.0) * axis.w) * smoothstep(0.0, 0.2, c);
 }
 
 // The sky above the surface, for a direction pointing up into the air: a
@@ -169,6 +171,7 @@ const WATER_SLICES: u32 = 8u;
 // housing and the lamps' own glass, and the 1/d² of a lamp at the camera
 // would otherwise swamp the view).
 const WATER_NEAR_M: f32 = 0.5;
+// The renderer fills rig.w from the same range (renderer.rs).
 const BEAM_START_M: f32 = 0.3;
 
 // The beams are stored as √(beams / WATER_BEAM_SCALE) in 8 bits: fine
@@ -182,9 +185,8 @@ override WATER: bool = false;
 fn water_at(frag: vec2<f32>, range: f32) -> vec4<f32> {
     if (!WATER) { return vec4<f32>(0.0, 0.0, 0.0, 1.0); }
     let uv = frag / vec2<f32>(frame.fouling.z, frame.fouling.w);
-    let reach = max(frame.light.w, WATER_NEAR_M * 1.01);
     // Slices are geometric in range: texel centres at (k + 0.5) / n.
-    let f = clamp(log(max(range, 1e-3) / WATER_NEAR_M) / log(reach / WATER_NEAR_M), 0.0, 1.0);
+    let f = clamp(log(max(range, 1e-3) / WATER_NEAR_M) * frame.rig.w, 0.0, 1.0);
     let w = textureSampleLevel(water_in, water_sampler, vec3<f32>(uv, (f * f32(WATER_SLICES - 1u) + 0.5) / f32(WATER_SLICES)), 0.0);
     let near = clamp((range - BEAM_START_M) / (WATER_NEAR_M - BEAM_START_M), 0.0, 1.0);
     return vec4<f32>(w.rgb * w.rgb * WATER_BEAM_SCALE * near, w.a);

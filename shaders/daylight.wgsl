@@ -2,14 +2,15 @@
 // point of the water round the camera past the structure in it (a hull
 // shades the water and the seabed under it, the quay the gap behind the
 // fenders). Baked when the static structure or the field's place changes,
-// in two passes: the structure seen from straight above into an occluder
-// map (the lowest and the highest surface over each cell), then, for
-// every cell of a grid in x, z and depth, the share of a bundle of
+// in three passes: the structure seen from straight above into an
+// occluder map (the lowest and the highest surface over each cell), then,
+// for every cell of a grid in x, z and depth, the share of a bundle of
 // downwelling directions (the zenith and two rings, weighted as the light
 // under a surface comes down, most of it inside Snell's cone) that climb
-// to the surface without passing through structure. The scene pass
-// samples it for the surfaces' daylight, the beam pass along each view
-// ray for the veil. Standalone.
+// to the surface without passing through structure, then each layer
+// paired with the next in one texel. The scene pass samples it for the
+// surfaces' daylight, the beam pass along each view ray for the veil.
+// Standalone.
 
 struct Bake {
     // World to the occluder map's clip space: orthographic, straight down.
@@ -43,6 +44,7 @@ fn fs_occluder(v: OccluderOut) -> @location(0) vec4<f32> {
     return vec4<f32>(v.y, -v.y, 0.0, 0.0);
 }
 
+// The bake's occluder map; the pair pass's atlas of layers.
 @group(1) @binding(0) var occluders: texture_2d<f32>;
 
 @vertex
@@ -61,20 +63,9 @@ fn solid(p: vec3<f32>) -> bool {
     return p.y >= span.r - 0.05 && p.y <= -span.g + 0.05;
 }
 
-// The atlas: the depth layers side by side along x, each cells × cells.
-@fragment
-fn fs_bake(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let cells = bake.info.y;
-    let layers = bake.info.z;
-    let layer = floor(frag.x / cells);
-    let ix = frag.x - layer * cells - 0.5;
-    let iz = frag.y - 0.5;
+// The share of the bundle that reaches world point p.
+fn daylight_share(p: vec3<f32>) -> f32 {
     let sea = bake.info.x;
-    let p = vec3<f32>(
-        bake.field.x + ix / (cells - 1.0) * bake.field.z,
-        sea - layer / (layers - 1.0) * bake.field.w,
-        bake.field.y + iz / (cells - 1.0) * bake.field.z,
-    );
     // The zenith and rings at 25° and 50° from it, five directions each
     // (the second turned half a step), weighted 0.2, 0.48 and 0.32.
     let heights = array<f32, 3>(0.6, 2.0, 5.0);
@@ -103,5 +94,38 @@ fn fs_bake(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         }
         lit += select(0.0, weight, clear);
     }
-    return vec4<f32>(lit, 0.0, 0.0, 1.0);
+    return lit;
+}
+
+// The atlas of layers: the depth layers side by side along x, each
+// cells × cells.
+@fragment
+fn fs_bake(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let cells = bake.info.y;
+    let layers = bake.info.z;
+    let layer = floor(frag.x / cells);
+    let ix = frag.x - layer * cells - 0.5;
+    let iz = frag.y - 0.5;
+    let p = vec3<f32>(
+        bake.field.x + ix / (cells - 1.0) * bake.field.z,
+        bake.info.x - layer / (layers - 1.0) * bake.field.w,
+        bake.field.y + iz / (cells - 1.0) * bake.field.z,
+    );
+    return vec4<f32>(daylight_share(p), 0.0, 0.0, 1.0);
+}
+
+// The field the scene samples: the atlas of layers with each texel's
+// red its layer's share and green the next layer's (the last layer's
+// own for the last), so the scene's one bilinear tap reads both layers
+// it blends between (a texture tap is dear on a software rasteriser).
+// Bound to group 1: the atlas of layers.
+@fragment
+fn fs_pair(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let cells = bake.info.y;
+    let layer = floor(frag.x / cells);
+    let step = select(i32(cells), 0, layer >= bake.info.z - 1.0);
+    let at = vec2<i32>(frag.xy);
+    let here = textureLoad(occluders, at, 0).r;
+    let below = textureLoad(occluders, at + vec2<i32>(step, 0), 0).r;
+    return vec4<f32>(here, below, 0.0, 1.0);
 }

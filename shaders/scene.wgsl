@@ -138,12 +138,11 @@ fn daylight_visibility(p: vec3<f32>) -> f32 {
     if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || below < 0.0) { return 1.0; }
     let w = clamp(below / f.w, 0.0, 1.0) * (FIELD_LAYERS - 1.0);
     let l0 = floor(w);
-    let l1 = min(l0 + 1.0, FIELD_LAYERS - 1.0);
     let t = uv * (FIELD_CELLS - 1.0) + 0.5;
     let atlas = vec2<f32>(FIELD_CELLS * FIELD_LAYERS, FIELD_CELLS);
-    let a = textureSampleLevel(daylight_field, field_sampler, vec2<f32>(l0 * FIELD_CELLS + t.x, t.y) / atlas, 0.0).r;
-    let b = textureSampleLevel(daylight_field, field_sampler, vec2<f32>(l1 * FIELD_CELLS + t.x, t.y) / atlas, 0.0).r;
-    return mix(a, b, w - l0);
+    // Red holds layer l0, green the layer below it (daylight.wgsl).
+    let ab = textureSampleLevel(daylight_field, field_sampler, vec2<f32>(l0 * FIELD_CELLS + t.x, t.y) / atlas, 0.0).rg;
+    return mix(ab.r, ab.g, w - l0);
 }
 
 // The same for a surface facing n: the field a little off the surface
@@ -192,14 +191,13 @@ fn ggx(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, roughness: f32) -> f32 {
     let a = roughness * roughness;
     let a2 = a * a;
     let base = max(nh * nh * (a2 - 1.0) + 1.0, 1e-6);
-    let d = a2 / (PI * base * base);
-    let k = (roughness + 1.0) * (roughness + 1.0) / 8.0;
-    let g = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
+    let k = (roughness + 1.0) * (roughness + 1.0) * 0.125;
     // (1 − cos)^5 by multiplication: pow is an exp2 of a log2 on a CPU.
     let m = clamp(1.0 - dot(h, v), 0.0, 1.0);
     let m2 = m * m;
     let f = 0.04 + 0.96 * m2 * m2 * m;
-    return d * g * f / (4.0 * nv * max(nl, 1e-3)) * nl;
+    // D G F / (4 nv nl) nl with the nv of G cancelled: one division.
+    return a2 * f * nl * nl / (4.0 * PI * base * base * (nv * (1.0 - k) + k) * (nl * (1.0 - k) + k) * max(nl, 1e-3));
 }
 
 // The surface at a fragment, from the family's material.
@@ -268,7 +266,12 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let ns = s.normal;
     let rough = s.roughness;
 
-    var lit = vec3<f32>(0.0);
+    // Daylight under water or the sun and sky above it: one specular
+    // lobe, whichever side of the surface the point is (a software
+    // rasteriser runs both arms of a branch).
+    var e = vec3<f32>(0.0);
+    var sky_spec = vec3<f32>(0.0);
+    var sky_dir = vec3<f32>(0.0, 1.0, 0.0);
     if (underwater) {
         // Daylight under water: the downwelling fades with depth (K_d) and
         // is shaded under structure (the daylight field); a face turned
@@ -282,15 +285,15 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         let vis = daylight_on_surface(v.world, n);
         let up = frame.light.x * (0.35 + 0.65 * vis);
         let facing = 0.5 * (1.0 + ns.y);
-        let e = down * (vis * facing * sqrt(facing) + up * (1.0 - facing));
-        lit = s.albedo * e * s.occlusion
-            + down * vis * (0.3 * s.specular) * ggx(ns, view_dir, vec3<f32>(0.0, 1.0, 0.0), rough);
+        e = down * (vis * facing * sqrt(facing) + up * (1.0 - facing));
+        sky_spec = down * vis * (0.3 * s.specular);
     } else {
         // Above the water: a hazy sun and the sky.
-        let e = frame.veil.w * (0.5 * 0.5 * (1.0 + ns.y) + 0.08 + 0.8 * max(dot(ns, frame.sun.xyz), 0.0));
-        lit = s.albedo * e * s.occlusion
-            + frame.veil.w * 0.8 * s.specular * ggx(ns, view_dir, frame.sun.xyz, rough);
+        e = vec3<f32>(frame.veil.w * (0.5 * 0.5 * (1.0 + ns.y) + 0.08 + 0.8 * max(dot(ns, frame.sun.xyz), 0.0)));
+        sky_spec = vec3<f32>(frame.veil.w * 0.8 * s.specular);
+        sky_dir = frame.sun.xyz;
     }
+    var lit = s.albedo * e * s.occlusion + sky_spec * ggx(ns, view_dir, sky_dir, rough);
 
     // The lamp rig: the flood and the two side lamps, each its rated beam
     // with inverse-square falloff, attenuated on the way out. They sit

@@ -9,8 +9,9 @@
 //! moving camera pays for it once every few tens of metres; the vehicle
 //! and its umbilical, rebuilt every frame, do not shade.
 //!
-//! A pass is a unit (STYLE.md): this module owns the bake's two
-//! pipelines, its uniform, targets and bind groups.
+//! A pass is a unit (STYLE.md): this module owns the bake's three
+//! pipelines (occluders, layers, pairs), its uniform, targets and bind
+//! groups.
 
 use glam::Vec3;
 
@@ -32,7 +33,12 @@ pub(crate) const FIELD_SNAP_M: f32 = 16.0;
 /// The occluder map's size, px (0.19 m texels over the field).
 const OCCLUDER_PX: u32 = 512;
 const OCCLUDER_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
-const FIELD_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+/// The bake's atlas of layers: each layer's share.
+const LAYERS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+/// The field the scene samples: red a layer's share, green the next
+/// layer's, so the scene's one tap reads both layers it blends (a texture
+/// tap costs a software rasteriser as much as a few noise lattices).
+const FIELD_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -46,6 +52,7 @@ struct BakeUniform {
 pub(crate) struct DaylightPipelines {
     occluder: wgpu::RenderPipeline,
     bake: wgpu::RenderPipeline,
+    pair: wgpu::RenderPipeline,
     uniform_layout: wgpu::BindGroupLayout,
     occluder_layout: wgpu::BindGroupLayout,
     /// The scene's bilinear, clamped sampler of the field.
@@ -122,27 +129,32 @@ impl DaylightPipelines {
             multiview_mask: None,
             cache: None,
         });
-        let bake = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("daylight bake"),
-            layout: Some(&bake_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_bake"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_bake"),
-                compilation_options: Default::default(),
-                targets: &[Some(FIELD_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        // Full-screen passes over the atlas: the bake and the pairing.
+        let atlas_pass = |label, entry_point, format: wgpu::TextureFormat| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&bake_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_bake"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let bake = atlas_pass("daylight bake", "fs_bake", LAYERS_FORMAT);
+        let pair = atlas_pass("daylight pairs", "fs_pair", FIELD_FORMAT);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("daylight field"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -152,6 +164,7 @@ impl DaylightPipelines {
         Self {
             occluder,
             bake,
+            pair,
             uniform_layout,
             occluder_layout,
             sampler,
@@ -174,6 +187,8 @@ pub(crate) struct DaylightField {
     uniform_bind: wgpu::BindGroup,
     occluders: wgpu::TextureView,
     occluders_bind: wgpu::BindGroup,
+    layers: wgpu::TextureView,
+    layers_bind: wgpu::BindGroup,
     field: wgpu::TextureView,
     baked: Option<FieldKey>,
     /// Bakes so far (tests).
@@ -192,8 +207,10 @@ impl DaylightField {
             }],
         });
         let texture = |label, width, height, format| {
-            let usage =
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+            // Copied out only by the tests.
+            let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC;
             crate::layout::texture_2d(device, label, (width, height), (format, &[]), usage)
                 .create_view(&Default::default())
         };
@@ -208,17 +225,21 @@ impl DaylightField {
             layout: &p.occluder_layout,
             entries: &[bind_view(0, &occluders)],
         });
-        let field = texture(
-            "daylight field",
-            FIELD_CELLS * FIELD_LAYERS,
-            FIELD_CELLS,
-            FIELD_FORMAT,
-        );
+        let atlas = |label, format| texture(label, FIELD_CELLS * FIELD_LAYERS, FIELD_CELLS, format);
+        let layers = atlas("daylight layers", LAYERS_FORMAT);
+        let layers_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("daylight layers"),
+            layout: &p.occluder_layout,
+            entries: &[bind_view(0, &layers)],
+        });
+        let field = atlas("daylight field", FIELD_FORMAT);
         Self {
             uniform,
             uniform_bind,
             occluders,
             occluders_bind,
+            layers,
+            layers_bind,
             field,
             baked: None,
             bakes: 0,
@@ -321,11 +342,14 @@ impl DaylightField {
                 pass.draw_indexed(0..m.index_count, 0, 0..1);
             }
         }
-        {
+        for (label, pipeline, target, input) in [
+            ("daylight bake", &p.bake, &self.layers, &self.occluders_bind),
+            ("daylight pairs", &p.pair, &self.field, &self.layers_bind),
+        ] {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("daylight bake"),
+                label: Some(label),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.field,
+                    view: target,
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
@@ -338,9 +362,9 @@ impl DaylightField {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&p.bake);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.uniform_bind, &[]);
-            pass.set_bind_group(1, &self.occluders_bind, &[]);
+            pass.set_bind_group(1, input, &[]);
             pass.draw(0..3, 0..1);
         }
         encoder.pop_debug_group();
@@ -359,5 +383,80 @@ impl DaylightField {
     /// again (after `Renderer::warm_up`'s bake, made only to compile).
     pub fn forget(&mut self) {
         self.baked = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::resources::Readback;
+    use crate::{Material, RenderScene, Renderer};
+
+    /// An 8-bit atlas's texels, `channels` bytes each, row after row.
+    fn texels(renderer: &Renderer, view: &wgpu::TextureView, channels: u32) -> Vec<u8> {
+        let mut encoder = renderer.device.create_command_encoder(&Default::default());
+        let out = Readback::encode(&renderer.device, &mut encoder, view.texture(), channels);
+        renderer.queue.submit([encoder.finish()]);
+        out.map_wait(&renderer.device, None).unwrap();
+        out.rows().unwrap()
+    }
+
+    /// The field the scene samples holds, in each texel, its layer's share
+    /// as the bake left it and the next layer's (the last layer its own),
+    /// so one bilinear tap blends two layers exactly as two taps did.
+    #[test]
+    fn each_texel_of_the_field_pairs_its_layer_with_the_next() {
+        let renderer = match Renderer::new_headless() {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("skipped: {e}");
+                return;
+            }
+        };
+        // Piles from the surface down to each depth between two layers in
+        // turn (0.5 m, 1.5 m, … below the sea): every pair of
+        // neighbouring layers differs somewhere, under one of them.
+        let mut s = RenderScene::open_water(15.0);
+        s.meshes = (0..FIELD_LAYERS)
+            .map(|i| {
+                let bottom = -(i as f32) * FIELD_DEPTH_M / (FIELD_LAYERS - 1) as f32 - 0.5;
+                crate::scene::box_render_mesh(
+                    Vec3::new(-46.0 + 3.0 * i as f32, 0.5 * (1.0 + bottom), 0.0),
+                    Vec3::new(0.5, 0.5 * (1.0 - bottom), 0.5),
+                    Material::Concrete,
+                )
+            })
+            .collect();
+        s.camera.position = Vec3::new(-25.0, -2.0, 0.0);
+        renderer.render_display(&s, 64, 36).unwrap();
+        let res = renderer.res.lock().unwrap();
+        let field = res.daylight.as_ref().expect("a field baked for the wall");
+        let layers = texels(&renderer, &field.layers, 1);
+        let pairs = texels(&renderer, &field.field, 2);
+        let (cells, width) = (FIELD_CELLS as usize, (FIELD_CELLS * FIELD_LAYERS) as usize);
+        assert_eq!(layers.len(), width * cells);
+        assert_eq!(pairs.len(), 2 * width * cells);
+        let mut differ = vec![0usize; FIELD_LAYERS as usize];
+        for z in 0..cells {
+            for x in 0..width {
+                let at = z * width + x;
+                let layer = x / cells;
+                let next = if layer + 1 < FIELD_LAYERS as usize {
+                    at + cells
+                } else {
+                    at
+                };
+                assert_eq!(pairs[2 * at], layers[at], "red at texel ({x}, {z})");
+                assert_eq!(pairs[2 * at + 1], layers[next], "green at texel ({x}, {z})");
+                differ[layer] += usize::from(layers[at] != layers[next]);
+            }
+        }
+        // Each layer but the last differs from the next somewhere, so a
+        // pairing off by a layer anywhere fails above.
+        assert_eq!(differ.pop(), Some(0));
+        assert!(
+            differ.iter().all(|&n| n > 0),
+            "texels differing from the next layer: {differ:?}"
+        );
     }
 }

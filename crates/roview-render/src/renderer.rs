@@ -477,7 +477,7 @@ impl Renderer {
             Some(l) => {
                 let a = l.axis.normalize();
                 let k = (1.0 - l.half_angle_deg.to_radians().cos()).max(1e-4);
-                [a.x, a.y, a.z, k]
+                [a.x, a.y, a.z, 1.0 / k]
             }
             None => [0.0, 0.0, -1.0, 1.0],
         });
@@ -494,7 +494,12 @@ impl Renderer {
             diffuse: [kd[0], kd[1], kd[2], lamps_on],
             lamp_at,
             lamp_axis,
-            rig: [rig.x, rig.y, rig.z, 0.0],
+            rig: [
+                rig.x,
+                rig.y,
+                rig.z,
+                water_slices_per_ln_m(water_reach_m(scene)),
+            ],
             fouling: [
                 macrofouling_threshold(scene.fouling_lof),
                 scene.fouling_lof as f32,
@@ -1239,8 +1244,47 @@ pub(crate) fn water_reach_m(scene: &RenderScene) -> f32 {
     draw_range_m(&scene.water).clamp(1.0, 20.0)
 }
 
+/// The water volume's nearest slice, m (common.wgsl's `WATER_NEAR_M`).
+pub(crate) const WATER_NEAR_M: f32 = 0.5;
+
+/// The water volume's slices are geometric in range from `WATER_NEAR_M`
+/// out to its reach: the share of that span per natural log of range,
+/// 1 / ln(reach / near) (the frame uniform's `rig.w`; `water_at`).
+pub(crate) fn water_slices_per_ln_m(reach_m: f32) -> f32 {
+    1.0 / (reach_m.max(WATER_NEAR_M * 1.01) / WATER_NEAR_M).ln()
+}
+
 /// How far anything can be seen under water, m: where a target's contrast
 /// e^(−c r) at green falls under 1/1000 of itself (r = 6.9/c = 1.5 V).
 pub fn draw_range_m(water: &WaterOptics) -> f32 {
     (1000f64.ln() / water.attenuation_rgb[1]) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_water_volumes_near_slice_is_the_shaders() {
+        let line = format!("const WATER_NEAR_M: f32 = {WATER_NEAR_M:?};");
+        assert!(
+            COMMON_WGSL.contains(&line),
+            "common.wgsl no longer says {line:?}"
+        );
+    }
+
+    #[test]
+    fn the_slice_scale_maps_near_to_zero_and_the_reach_to_one() {
+        // water_at's slice position: ln(range / near) × the scale.
+        for reach in [1.0f32, 7.5, 20.0] {
+            let k = water_slices_per_ln_m(reach);
+            assert!(
+                ((reach / WATER_NEAR_M).ln() * k - 1.0).abs() < 1e-5,
+                "{reach}: {k}"
+            );
+        }
+        // A reach under the near slice keeps a finite scale (the shader's
+        // old clamp at 1.01 × near).
+        assert!(water_slices_per_ln_m(0.1).is_finite());
+    }
 }
