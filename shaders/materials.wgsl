@@ -510,23 +510,28 @@ fn seabed(world: vec3<f32>, n: vec3<f32>, fp: f32) -> Surface {
     albedo = mix(albedo, vec3<f32>(0.1, 0.11, 0.07), 0.5 * smoothstep(0.6, 0.8, fbm2_q(uv * 0.35 + 7.0)) * (1.0 - sandy));
     var slope = vec2<f32>(0.0);
     // Ripples: crests across the flow, bent by the flow's eddies, and not
-    // a grating: each crest wanders by up to half a wavelength over a
-    // few tens of centimetres (where crests fork and end), and the
-    // ripples' height varies from patch to patch (a lower lamp made
-    // perfect crests into corduroy). A current ripple is about a sixth
-    // as high as it is long (Soulsby 1997, §8.2), its lee steeper than
-    // its stoss side: slopes up to about 0.6.
+    // a grating: each crest wanders by up to half a wavelength over a few
+    // tens of centimetres, crests fork where the pattern slips by half a
+    // wavelength along them (a defect every half metre or so: the
+    // Y-junctions of a real ripple field), crests run out and start again
+    // a few wavelengths along, and the ripples' height varies from patch
+    // to patch (perfect crests under a low lamp read as corduroy). A
+    // current ripple is about a sixth as high as it is long (Soulsby
+    // 1997, §8.2), its lee steeper than its stoss side: slopes up to
+    // about 0.6.
     let bend = 1.6 * noise2(uv * 0.45);
     let dir = vec2<f32>(cos(0.6 + 0.5 * bend), sin(0.6 + 0.5 * bend));
-    let wander = 1.0 * noise2(uv * 2.3 + 4.7);
-    let phase = 2.0 * PI * (dot(uv, dir) / 0.11 + bend + wander);
+    let along = vec2<f32>(dot(uv, vec2<f32>(-dir.y, dir.x)), dot(uv, dir));
+    let wander = 0.8 * noise2(uv * 4.1 + 4.7);
+    let slip = 0.5 * smoothstep(0.42, 0.58, noise2(along * vec2<f32>(4.5, 2.5) + 21.0));
+    let phase = 2.0 * PI * (along.y / 0.11 + bend + wander + slip);
+    let crest = mix(0.12, 1.0, smoothstep(0.3, 0.65, noise2(along * vec2<f32>(5.0, 6.0) + 13.0)));
     // A periodic pattern aliases into rings in the distance where noise
-    // only blurs: each term fades over 2–6 px a period (half its period
-    // given to `detail`), the harmonic that steepens the lee (half the
-    // period) first.
-    let height = sandy * mix(0.3, 1.0, smoothstep(0.25, 0.75, noise2(uv * 1.1 + 9.0)));
-    let h1 = detail(0.055, fp) * height;
-    let h2 = detail(0.0275, fp) * height;
+    // only blurs: each term fades out from 12 to 4 px a wavelength, the
+    // harmonic that steepens the lee (half the wavelength) first.
+    let height = sandy * crest * mix(0.3, 1.0, smoothstep(0.25, 0.75, noise2(uv * 1.1 + 9.0)));
+    let h1 = detail(0.0275, fp) * height;
+    let h2 = detail(0.01375, fp) * height;
     let ripple = cos(phase) * h1 + 0.3 * cos(2.0 * phase) * h2;
     slope += dir * (sin(phase) * h1 + 0.6 * sin(2.0 * phase) * h2) * 0.45;
     albedo *= 1.0 + 0.08 * ripple;

@@ -1,6 +1,7 @@
 //! `roview render` writes the moment of a scenario as a PNG: the pilot's
 //! view in 8-bit colour, the fouling mask, and the range as 16-bit grey in
-//! centimetres, at the size asked; a bad size is refused.
+//! centimetres, at the size asked; a bad size is refused. What it draws
+//! of the seabed's sand ripples is a field of crests, not a grating.
 
 use std::process::Command;
 
@@ -167,4 +168,64 @@ fn render_writes_the_sonar_fan() {
         bright > 50,
         "only {bright} bright pixels: no structure in the fan"
     );
+}
+
+/// The peak, over lags of 3–59 px, of the normalised autocorrelation of a
+/// row of luma with its 15 px moving mean taken off (the ripples' band),
+/// or None where the row has next to no texture in that band.
+fn ripple_regularity(row: &[f64]) -> Option<f64> {
+    let band: Vec<f64> = (7..row.len() - 7)
+        .map(|i| row[i] - row[i - 7..=i + 7].iter().sum::<f64>() / 15.0)
+        .collect();
+    let var = band.iter().map(|v| v * v).sum::<f64>() / band.len() as f64;
+    if var < 1.0 {
+        return None;
+    }
+    (3..60)
+        .map(|lag| {
+            let n = band.len() - lag;
+            (0..n).map(|i| band[i] * band[i + lag]).sum::<f64>() / n as f64 / var
+        })
+        .reduce(f64::max)
+}
+
+/// Sand ripples a pilot sees from a metre over the bed, lamps on, are a
+/// field of crests that wander, fork and run out, not a grating: along a
+/// row across them the texture repeats only loosely (the mean of the rows'
+/// autocorrelation peaks under 0.55; a grating's is near 1, the perfect
+/// crests this replaced, a corduroy under the lamps, read 0.75 here), and
+/// the ripples are there (every row of the patch has texture).
+#[test]
+fn sand_ripples_seen_over_the_bed_are_not_a_grating() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bed.png");
+    let o = roview(&[
+        "render",
+        "--scenario",
+        "assets/scenarios/sonar-drill.toml",
+        "--at-s",
+        "100",
+        "--size",
+        "256x144",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w, h, _, _, rgba) = png_info(&out);
+    assert_eq!((w, h), (256, 144));
+    // The sand a metre or two ahead, lower right (the umbilical crosses
+    // the left).
+    let luma = |x: u32, y: u32| {
+        let i = ((y * w + x) * 4) as usize;
+        0.2126 * f64::from(rgba[i])
+            + 0.7152 * f64::from(rgba[i + 1])
+            + 0.0722 * f64::from(rgba[i + 2])
+    };
+    let rows: Vec<Option<f64>> = (105..h)
+        .map(|y| ripple_regularity(&(128..w).map(|x| luma(x, y)).collect::<Vec<_>>()))
+        .collect();
+    let peaks: Vec<f64> = rows.iter().flatten().copied().collect();
+    assert_eq!(peaks.len(), rows.len(), "rows without ripples: {rows:?}");
+    let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
+    assert!(mean < 0.55, "the ripples repeat like a grating: {mean:.2}");
 }
