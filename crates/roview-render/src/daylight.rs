@@ -15,7 +15,7 @@
 
 use glam::Vec3;
 
-use crate::layout::{bind_view, texture_entry, uniform_entry};
+use crate::layout::{bind_view, fullscreen_pipeline, texture_entry, uniform_entry};
 use crate::resources::{GpuMesh, Vertex, uniform_buffer};
 
 /// Cells per side of the field (scene.wgsl's `FIELD_CELLS`).
@@ -130,28 +130,14 @@ impl DaylightPipelines {
             cache: None,
         });
         // Full-screen passes over the atlas: the bake and the pairing.
-        let atlas_pass = |label, entry_point, format: wgpu::TextureFormat| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&bake_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_bake"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry_point),
-                    compilation_options: Default::default(),
-                    targets: &[Some(format.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+        let atlas_pass = |label, fs, format: wgpu::TextureFormat| {
+            fullscreen_pipeline(
+                device,
+                (label, &bake_layout),
+                (&module, "vs_bake", fs),
+                &[],
+                format.into(),
+            )
         };
         let bake = atlas_pass("daylight bake", "fs_bake", LAYERS_FORMAT);
         let pair = atlas_pass("daylight pairs", "fs_pair", FIELD_FORMAT);

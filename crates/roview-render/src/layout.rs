@@ -1,7 +1,7 @@
 //! Shorthands for the wgpu descriptors every pass repeats: bind group
 //! layout entries for a uniform buffer, a sampled texture and a filtering
-//! sampler, bind group entries for a view and a sampler, and a plain 2D
-//! texture. For this crate's passes and for the
+//! sampler, bind group entries for a view and a sampler, a plain 2D
+//! texture, and a full-screen pipeline. For this crate's passes and for the
 //! front ends' own overlays (the game's HUD painter).
 
 /// A uniform buffer at `binding`, seen by `visibility`.
@@ -85,5 +85,41 @@ pub fn texture_2d(
         format,
         usage,
         view_formats,
+    })
+}
+
+/// A pipeline drawing one screen-covering triangle, without depth, into
+/// one colour target (the beams, their composite, post, the daylight
+/// field's atlas), with `constants` for the fragment stage.
+pub(crate) fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    (label, layout): (&str, &wgpu::PipelineLayout),
+    (module, vs, fs): (&wgpu::ShaderModule, &str, &str),
+    constants: &[(&str, f64)],
+    target: wgpu::ColorTargetState,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants,
+                ..Default::default()
+            },
+            targets: &[Some(target)],
+        }),
+        multiview_mask: None,
+        cache: None,
     })
 }

@@ -5,7 +5,7 @@ use std::sync::Mutex;
 use roview_ocean::WaterOptics;
 
 use crate::daylight::DaylightPipelines;
-use crate::layout::{sampler_entry, texture_entry, uniform_entry};
+use crate::layout::{fullscreen_pipeline, sampler_entry, texture_entry, uniform_entry};
 use crate::scene::{RenderScene, View};
 use crate::water_colour::WaterColour;
 
@@ -570,42 +570,6 @@ fn depth_only_pipeline(
         }),
         multisample: Default::default(),
         fragment: None,
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-/// A pipeline drawing one screen-covering triangle, without depth, into
-/// one colour target (the beams, their composite, post), with `constants`
-/// for the fragment stage.
-fn fullscreen_pipeline(
-    device: &wgpu::Device,
-    (label, layout): (&str, &wgpu::PipelineLayout),
-    (module, vs, fs): (&wgpu::ShaderModule, &str, &str),
-    constants: &[(&str, f64)],
-    target: wgpu::ColorTargetState,
-) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some(vs),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(fs),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants,
-                ..Default::default()
-            },
-            targets: &[Some(target)],
-        }),
         multiview_mask: None,
         cache: None,
     })
